@@ -109,7 +109,8 @@ def test_unknown_names_list_what_is_shipped(elsewhere):
 def test_cli_by_name_and_list(elsewhere, capsys):
     assert main(["list", "--json"]) == 0
     listing = json.loads(capsys.readouterr().out)
-    assert set(listing) == {"models", "scenarios", "profiles"}
+    assert set(listing) == {"models", "scenarios", "sweeps", "profiles"}
+    assert "curving_map" in {r["name"] for r in listing["sweeps"]}
     rows = {r["name"]: r for r in listing["scenarios"]}
     assert rows["curve_entry_r25_4ms"]["path"] == str(SCENARIOS_DIR / "curve_entry_r25_4ms.toml")
     assert "R = 25 m" in rows["curve_entry_r25_4ms"]["description"]

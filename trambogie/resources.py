@@ -6,6 +6,7 @@ installed package finds its defaults without a source tree)::
     trambogie/data/models/*.toml       parameter sets (minimal_baseline, tram_bogie_generic)
     trambogie/data/scenarios/*.toml    runnable scenarios; their ``model = "../models/…"``
                                        and ``extends = "…"`` are relative to the file
+    trambogie/data/sweeps/*.toml       sweep files (operating maps); ``base = "../scenarios/…"``
     trambogie/data/profiles/*.prw|prr  wheel and rail profiles (README.md there: dimensions,
                                        sources and licences)
 
@@ -24,9 +25,11 @@ from pathlib import Path
 KINDS: dict[str, tuple[str, ...]] = {
     "models": (".toml",),
     "scenarios": (".toml",),
+    "sweeps": (".toml",),
     "profiles": (".prw", ".prr"),
 }
-_SINGULAR = {"models": "model file", "scenarios": "scenario", "profiles": "profile"}
+_SINGULAR = {"models": "model file", "scenarios": "scenario", "sweeps": "sweep file",
+             "profiles": "profile"}
 
 
 def data_root() -> Path:
