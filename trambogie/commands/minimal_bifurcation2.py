@@ -4,6 +4,14 @@ points and the fold-of-cycles curve.
     trambogie minimal bifurcation2 [--parameters cA_scale A] [--range 0.1 5 0.05 0.95]
         [--start VALUE] [--law polach|bilinear] [--smoothing NU] [--no-lpc]
         [--model FILE] [--set NAME=VALUE]... [--out DIR] [--json]
+    trambogie minimal bifurcation2 --curving RESULTS [--range RC0 RC1 V0 V1] ...
+
+``--curving RESULTS`` (a sweep results directory or its ``results.parquet`` of
+``trambogie sweep curving_map`` or ``self_excitation_map``) continues the Hopf curve in
+(rC, v_outer) — curve radius and speed at the outer wheel, Table 1's convention — with the
+angle of attack γ and the inner normal force F_N of the detailed bogie's steady curving
+interpolated from the table at every point (:mod:`trambogie.sweep.curving_table`: how, and
+where it extrapolates); the default box is the table's range.
 
 Registered into the ``minimal`` group by :func:`trambogie.commands.minimal_bifurcation.register`.
 Method and conventions: :mod:`trambogie.minimal.bifurcation2`,
@@ -29,6 +37,7 @@ from trambogie.errors import UserError
 # Default ranges of the parameters the README documents; others need --range.
 DEFAULT_RANGES = {"cA_scale": (0.1, 5.0), "A": (0.05, 0.95), "mu0": (0.1, 0.8)}
 FIGURE_PLANES = (("cA_scale", "A"), ("cA_scale", "mu0"))
+CURVING_PLANE = ("rC", "v_outer")
 MAP_POINTS = 40          # grid points per axis of the figures' Routh–Hurwitz shading
 
 
@@ -55,6 +64,10 @@ def register(minimal_sub) -> None:
                    help="value of P2 at which the Hopf points are found along P1 "
                         "(default: the model's own value)")
     add_law_options(p)
+    p.add_argument("--curving", metavar="RESULTS", default=None,
+                   help="continue in (rC, v_outer) with gamma and FN interpolated from a "
+                        "steady-curving sweep's results (directory or results.parquet of "
+                        "`trambogie sweep curving_map`); default box: the table's range")
     p.add_argument("--no-lpc", action="store_true",
                    help="do not continue the folds of cycles from the Bautin points")
     add_output_options(p, "the curves")
@@ -87,10 +100,50 @@ def compute(args, parameters=None, box=None):
         raise UserError(f"--smoothing must be a positive creepage, got {args.smoothing}")
     if args.start is not None and not math.isfinite(args.start):
         raise UserError(f"--start {args.start}: must be finite")
-    box = box or _box(parameters, args.range)
     params = load_minimal(args.model, args.overrides)
-    family = Family2(params, args.law, parameters, args.smoothing)
-    return two_parameter_diagram(family, box, args.start, lpc=not args.no_lpc)
+    table, derived = None, None
+    if getattr(args, "curving", None):
+        parameters, table = CURVING_PLANE, _curving_table(args)
+        derived = table.overrides(params.l)
+        box = box or (_box(parameters, args.range) if args.range else table.outer_box(params.l))
+    box = box or _box(parameters, args.range)
+    family = Family2(params, args.law, parameters, args.smoothing, derived)
+    diag = two_parameter_diagram(family, box, args.start, lpc=not args.no_lpc)
+    diag.curving = table
+    return diag
+
+
+def _curving_table(args):
+    from trambogie.sweep.curving_table import load_curving_table
+
+    if tuple(args.parameters) not in (("cA_scale", "A"), CURVING_PLANE):
+        raise UserError(f"--curving: continues in {' '.join(CURVING_PLANE)}, not "
+                        f"--parameters {' '.join(args.parameters)}")
+    return load_curving_table(args.curving)
+
+
+def curving_summary(diag, result: dict) -> dict:
+    """Add to the summary of an R × V diagram, for every curve point, the interpolated γ
+    and F_N and whether the table is extrapolated there, and the table's description."""
+    from trambogie.sweep.curving_table import track_centre
+
+    table, l = diag.curving, diag.family.params.l
+    for c in result["hopf_curves"] + result["lpc_curves"]:
+        for p in c["points"]:
+            radius, speed = track_centre(p["rC"], p["v_outer"], l)
+            p["radius"], p["speed"] = float(radius), float(speed)
+            p["gamma"] = float(table.gamma_at(radius, speed)[0])
+            p["FN"] = float(table.normal_force_at(radius, speed)[0])
+            p["inside_table"] = bool(table.inside(radius, speed)[0])
+    result["curving"] = {
+        "source": table.source, "points": len(table.radius),
+        "radius_range": [float(table.radius.min()), float(table.radius.max())],
+        "speed_range": [float(table.speed.min()), float(table.speed.max())],
+        "interpolation": "cubic RBF (r^3 kernel, linear tail, exact at the stored points) "
+                         "of ln|gamma| and FN over (ln R, ln v) scaled to unit spread; "
+                         "extrapolated outside the stored points' convex hull",
+    }
+    return result
 
 
 def run(args) -> int:
@@ -101,7 +154,10 @@ def run(args) -> int:
     diag = compute(args)
     curves = ([(f"hopf_{k}", c) for k, c in enumerate(diag.hopf)]
               + [(f"lpc_{k}", c) for k, c in enumerate(diag.lpc)])
-    return emit(args, bif2.summary(diag), curves, _lines)
+    result = bif2.summary(diag)
+    if diag.curving is not None:
+        result = curving_summary(diag, result)
+    return emit(args, result, curves, _lines)
 
 
 def _point(names, item) -> str:
@@ -115,9 +171,24 @@ def _lines(r: dict) -> list[str]:
              f"{b0:g} … {b1:g}, law {r['law']}, Hopf points found along {names[0]} at "
              f"{names[1]} = {r['start']:g}"]
     lines += r["messages"]
+    if "curving" in r:
+        cv = r["curving"]
+        lines.append(f"gamma(R, v), FN(R, v) from {cv['source']} ({cv['points']} points, R "
+                     f"{cv['radius_range'][0]:g} … {cv['radius_range'][1]:g} m, v "
+                     f"{cv['speed_range'][0]:.3g} … {cv['speed_range'][1]:.3g} m/s): "
+                     f"{cv['interpolation']}")
     for k, c in enumerate(r["hopf_curves"]):
         pts = c["points"]
         h3 = max(abs(p["hurwitz_h3_relative"]) for p in pts)
+        if "curving" in r:
+            out = sum(not p["inside_table"] for p in pts)
+            lines.append(f"Hopf curve {k} over track-centre radius and speed:")
+            lines += [f"  R = {p['radius']:8.2f} m  v = {p['speed']:6.3f} m/s "
+                      f"({3.6 * p['speed']:5.1f} km/h)  gamma = {1e3 * p['gamma']:7.2f} mrad  "
+                      f"FN = {p['FN']:7.0f} N  {p['frequency_hz']:6.2f} Hz"
+                      + ("" if p["inside_table"] else "  (extrapolated)")
+                      for p in pts[::max(1, len(pts) // 12)]]
+            lines.append(f"  {out} of {len(pts)} points outside the table (extrapolated)")
         lines.append(f"Hopf curve {k}: {len(pts)} points from ({pts[0][names[0]]:.4g}, "
                      f"{pts[0][names[1]]:.4g}) to ({pts[-1][names[0]]:.4g}, "
                      f"{pts[-1][names[1]]:.4g}), ends: {', '.join(c['stop_reasons'])}; "

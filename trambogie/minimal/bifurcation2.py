@@ -202,6 +202,8 @@ class Diagram2:
     messages: list[str] = field(default_factory=list)
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
+    # the steady-curving table whose γ, F_N the R × V family interpolates (commands only)
+    curving: object | None = None
 
 
 def two_parameter_diagram(family: Family2, box: tuple[tuple[float, float], tuple[float, float]],
