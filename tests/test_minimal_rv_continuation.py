@@ -173,3 +173,13 @@ def _write(d: Path, cols: dict) -> Path:
     path = d / "t.parquet"
     pq.write_table(pa.table(cols), path)
     return path
+
+
+def test_cli_out_writes_curves_and_the_rv_figure(tmp_path, capsys):
+    assert main(["minimal", "bifurcation2", "--curving", str(TABLE), "--no-lpc",
+                 "--out", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "Hopf curve 0 over track-centre radius and speed" in text
+    assert "outside the table (extrapolated)" in text
+    assert (tmp_path / "hopf_0.npz").is_file()
+    assert (tmp_path / "rv_hopf.png").stat().st_size > 20_000

@@ -135,6 +135,7 @@ def curving_summary(diag, result: dict) -> dict:
             p["gamma"] = float(table.gamma_at(radius, speed)[0])
             p["FN"] = float(table.normal_force_at(radius, speed)[0])
             p["inside_table"] = bool(table.inside(radius, speed)[0])
+    result["track_width"] = l
     result["curving"] = {
         "source": table.source, "points": len(table.radius),
         "radius_range": [float(table.radius.min()), float(table.radius.max())],
@@ -157,7 +158,29 @@ def run(args) -> int:
     result = bif2.summary(diag)
     if diag.curving is not None:
         result = curving_summary(diag, result)
+        if args.out:
+            result["figure"] = str(_rv_figure(args, diag, result))
     return emit(args, result, curves, _lines)
+
+
+def _rv_figure(args, diag, result) -> Path:
+    """``rv_hopf.png`` in ``--out``: the curves over the curving map's points."""
+    import pyarrow.parquet as pq
+
+    from trambogie.viz.sweep_figures import write_rv_hopf_figure
+
+    table = diag.curving
+    stored = pq.read_table(table.source)
+    stability = None
+    if "minimal_stability" in stored.column_names:
+        # the map's point-wise classes, on the points the table kept (ok and converged)
+        rows = stored.to_pydict()
+        keep = {(r, v): s for r, v, s in zip(rows["radius"], rows["speed"],
+                                             rows["minimal_stability"], strict=True)}
+        stability = [keep.get((r, v), "stable") for r, v in zip(table.radius, table.speed,
+                                                                 strict=True)]
+    return write_rv_hopf_figure(result, table.radius, table.speed, stability,
+                                Path(args.out) / "rv_hopf.png")
 
 
 def _point(names, item) -> str:

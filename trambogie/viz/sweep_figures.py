@@ -493,3 +493,83 @@ def figure_time_checks(table: SweepTable) -> Figure:
     ax.set_ylabel("simulated growth rate of ẏ_Rc [1/s] (▲: no growth phase to fit)")
     ax.set_title("time-simulation checks (green: the verdicts agree, red: they do not)")
     return fig
+
+
+# ---- the minimal model's Hopf curve over R x V (map 4) -------------------------------------
+def figure_rv_hopf(result: dict, radius: np.ndarray, speed: np.ndarray,
+                   stability: np.ndarray | None = None) -> Figure:
+    """The continued Hopf (and fold-of-cycles) curves of ``trambogie minimal bifurcation2
+    --curving`` over track-centre radius and speed, on the stored map's points.
+
+    Parameters
+    ----------
+    result : the command's summary (points with radius [m], speed [m/s], inside_table).
+    radius, speed : the curving table's points [m], [m/s].
+    stability : the map's point-wise minimal-model class ("stable", ...) if stored.
+    """
+    fig = Figure(figsize=(8.0, 6.0))
+    ax = fig.add_subplot()
+    if stability is not None:
+        unstable = np.array([s != "stable" for s in stability])
+        ax.plot(radius[~unstable], speed[~unstable] * KMH, ".", color="0.6", ms=4,
+                label="map point, minimal model stable")
+        ax.plot(radius[unstable], speed[unstable] * KMH, "+", color="tab:red", ms=6,
+                label="map point, minimal model unstable (point-wise, map 3)")
+    else:
+        ax.plot(radius, speed * KMH, ".", color="0.6", ms=4, label="map point")
+    for k, c in enumerate(result["hopf_curves"]):
+        _draw_curve(ax, c["points"], "k", 2.0, "Hopf curve (continued)" if k == 0 else None)
+    for k, c in enumerate(result["lpc_curves"]):
+        _draw_curve(ax, c["points"], "tab:blue", 1.6, "fold of cycles" if k == 0 else None)
+    for b in result["bautin"]:
+        r, v = _track_centre_of(b, result)
+        ax.plot(r, v * KMH, "*", color="tab:purple", ms=14,
+                label=f"Bautin point ({r:.1f} m, {v * KMH:.1f} km/h)")
+    rr = np.geomspace(radius.min(), radius.max(), 100)
+    ax.plot(rr, np.sqrt(LATERAL_LIMIT * rr) * KMH, "k:", lw=1.5, label=f"{LATERAL_LIMIT} m/s²")
+    ax.plot([], [], "k--", lw=1.2, label="dashed: γ, F_N extrapolated beyond the map")
+    ax.set_xscale("log")
+    ax.set_xlabel("curve radius R [m] (track centre)")
+    ax.set_ylabel("speed [km/h]")
+    ax.set_ylim(0, min(1.3 * float(speed.max() * KMH), float(
+        max(p["speed"] for c in result["hopf_curves"] for p in c["points"]) * KMH * 1.3)
+        if result["hopf_curves"] else float(speed.max() * KMH)))
+    ax.grid(True, which="both", alpha=0.3)
+    f = [p["frequency_hz"] for c in result["hopf_curves"] for p in c["points"]]
+    title = "minimal model, Hopf curve in R × V with γ(R, V), F_N(R, V) of the detailed map"
+    if f:
+        title += f"\n(frequency on the curve {np.mean(f):.2f} Hz; unstable inside the curve)"
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    return fig
+
+
+def _track_centre_of(item: dict, result: dict) -> tuple[float, float]:
+    """(R, v) of a codim-2 point given in (rC, v_outer): R = rC − l/2, v = v_outer R / rC."""
+    half = result.get("track_width", 1.5) / 2.0
+    r = item["rC"] - half
+    return r, item["v_outer"] * r / item["rC"]
+
+
+def _draw_curve(ax, pts: list[dict], colour: str, lw: float, label: str | None) -> None:
+    r = np.array([p["radius"] for p in pts])
+    v = np.array([p["speed"] for p in pts]) * KMH
+    inside = np.array([p["inside_table"] for p in pts])
+    # solid where the table is interpolated, dashed where extrapolated: one line per run of
+    # points on the same side, sharing their end points so that the curve is continuous
+    start = 0
+    for k in range(1, len(pts) + 1):
+        if k == len(pts) or inside[k] != inside[start]:
+            end = min(k + 1, len(pts))
+            ax.plot(r[start:end], v[start:end], "-" if inside[start] else "--", color=colour,
+                    lw=lw, label=label if start == 0 else None)
+            start = k
+
+
+def write_rv_hopf_figure(result: dict, radius, speed, stability, path: str | Path) -> Path:
+    """Draw :func:`figure_rv_hopf` into ``path``."""
+    fig = figure_rv_hopf(result, np.asarray(radius), np.asarray(speed),
+                         None if stability is None else np.asarray(stability, dtype=object))
+    FigureCanvasAgg(fig)
+    fig.savefig(path, dpi=DPI)
+    return Path(path)
