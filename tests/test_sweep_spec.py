@@ -214,3 +214,16 @@ def test_cli_lists_points_and_reports_bad_input_in_one_line(tmp_path, capsys):
     assert err.count("\n") == 1 and "'mA'" in err and "Traceback" not in err
     assert main(["sweep", str(path), "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"]) == 2
     assert "--workers applies to the local cluster" in capsys.readouterr().err
+
+
+def test_shipped_sweeps_load_by_name_and_list_their_description():
+    """Every preset is found by its name (as from an installed package) and `trambogie
+    list sweeps` shows its ``description``."""
+    from trambogie.commands.listing import listing
+
+    rows = {r["name"]: r for r in listing(("sweeps",))["sweeps"]}
+    assert {"curving_map", "self_excitation_map", "friction_map", "time_checks"} <= set(rows)
+    for name, row in rows.items():
+        spec = load_sweep(name)
+        assert row["description"] == spec.description and spec.description, name
+        assert prepare(spec).keys, name

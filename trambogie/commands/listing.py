@@ -30,10 +30,10 @@ def register(sub) -> None:
 
 
 def describe(kind: str, path: Path) -> str:
-    """One line about a shipped file: a scenario's ``description``, a model file's first
-    comment line, a SIMPACK profile's ``comment``."""
+    """One line about a shipped file: a scenario's or sweep file's ``description``, a model
+    file's first comment line, a SIMPACK profile's ``comment``."""
     text = path.read_text(encoding="utf-8", errors="replace")
-    if kind == "scenarios":
+    if kind in ("scenarios", "sweeps"):
         data = tomllib.loads(text)
         return str(data.get("description", f"variant of {data.get('extends', '?')}"))
     if kind == "models":  # the first sentence of the header comment
