@@ -46,6 +46,12 @@ REGIMES = ("free", "leading flange", "diagonal", "chord")
 REGIME_COLOURS = ("#e5f5e0", "#9ecae1", "#fdae6b", "#bcbddc")
 REGIME_MARKERS = {"free": "o", "leading flange": "o", "diagonal": "s", "chord": "D"}
 KMH = 3.6
+# the regimes as the paper's Fig. 2 names them: "constrained curving" is the diagonal
+# position, the bogie wedged between the outer leading and the inner trailing flange
+REGIME_LABELS = {"free": "free curving (no flange contact)",
+                 "leading flange": "outer leading flange contact",
+                 "diagonal": "constrained curving (diagonal: + inner trailing flange)",
+                 "chord": "chord (outer leading + outer trailing flange)"}
 
 
 class SweepTable:
@@ -189,6 +195,7 @@ def draw_aoa_against_radius(ax, table: SweepTable) -> None:
             ax.plot(R[i], aoa[i], REGIME_MARKERS.get(base, "x"), ms=4.5, color=colour,
                     mfc=colour if filled else "white",
                     mec="k" if "guard lip" in str(regime[i]) else colour)
+    _regime_bands(ax, R, v, regime)
     rl, al = _limit_line(table, "aoa_leading")
     if rl.size:
         ax.plot(rl, np.abs(al) * 1e3, "k-", lw=2.4, label=f"{LATERAL_LIMIT} m/s² limit")
@@ -207,10 +214,29 @@ def draw_aoa_against_radius(ax, table: SweepTable) -> None:
     ax.set_xlabel("curve radius R [m]")
     ax.set_ylabel("|angle of attack| leading wheelset [mrad]")
     ax.set_title("(a) angle of attack; markers: ○ free, ● outer leading flange,\n"
-                 "■ diagonal (+ trailing inner flange), ◆ chord; black edge: guard lip",
-                 fontsize=9)
+                 "■ constrained (diagonal), ◆ chord; black edge: inner flange back on the "
+                 "guard lip; dashed: beyond 0.65 m/s²", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    ax.legend(fontsize=6.5, ncol=3, loc="lower left", framealpha=0.85)
+
+
+def _regime_bands(ax, R: np.ndarray, v: np.ndarray, regime: np.ndarray) -> None:
+    """Shade the radius ranges of each contact condition behind panel (a), as the regions of
+    the paper's Fig. 2: the regime at the slowest speed of each radius (the quasi-static
+    limit), band edges half-way (geometrically) between neighbouring radii."""
+    radii = np.unique(R)
+    if radii.size < 2:
+        return
+    slow = [_regime_base(regime[np.flatnonzero(R == r)[np.argmin(v[R == r])]]) for r in radii]
+    edges = np.concatenate([[radii[0]], np.sqrt(radii[1:] * radii[:-1]), [radii[-1]]])
+    labelled = set()
+    for k, name in enumerate(slow):
+        if name not in REGIMES:
+            continue
+        colour = REGIME_COLOURS[REGIMES.index(name)]
+        ax.axvspan(edges[k], edges[k + 1], color=colour, alpha=0.45, lw=0, zorder=0,
+                   label=None if name in labelled else REGIME_LABELS[name])
+        labelled.add(name)
 
 
 def _speed_colours(n: int) -> list:
@@ -249,7 +275,7 @@ def draw_regime_plane(ax, table: SweepTable) -> None:
                     edgecolor="0.4", hatch="///", lw=0, label="beyond the limit")
     for k, name in enumerate(REGIMES):
         if np.any(code == k):
-            ax.plot([], [], "s", color=REGIME_COLOURS[k], ms=8, label=name)
+            ax.plot([], [], "s", color=REGIME_COLOURS[k], ms=8, label=REGIME_LABELS[name])
     ax.set_xscale("log")
     if table.scale("speed") == "log":
         ax.set_yscale("log")
