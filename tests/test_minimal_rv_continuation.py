@@ -183,3 +183,45 @@ def test_cli_out_writes_curves_and_the_rv_figure(tmp_path, capsys):
     assert "outside the table (extrapolated)" in text
     assert (tmp_path / "hopf_0.npz").is_file()
     assert (tmp_path / "rv_hopf.png").stat().st_size > 20_000
+
+
+def test_preset_minimal_rv_map_on_two_workers_agrees_with_the_continued_curve(
+        tmp_path, diagram):
+    """The shipped preset ``minimal_rv_map`` (20 x 20 points, a 2-worker LocalCluster, a few
+    seconds) on this table: each grid point is unstable exactly when it lies inside the
+    region the continued Hopf curve cuts off the small-radius, low-speed corner."""
+    from matplotlib.path import Path as Polygon
+
+    from trambogie import resources
+    from trambogie.params import MODELS_DIR
+    from trambogie.sweep import load_sweep, prepare, run_sweep
+
+    text = (resources.data_dir("sweeps") / "minimal_rv_map.toml").read_text()
+    sweep = tmp_path / "minimal_rv_map.toml"
+    sweep.write_text(text.replace('curving = "results/sweeps/self_excitation_map"',
+                                  f'curving = "{TABLE}"').replace(
+        '"../models/minimal_baseline.toml"', f'"{MODELS_DIR / "minimal_baseline.toml"}"'))
+    outcome = run_sweep(prepare(load_sweep(sweep)), tmp_path / "out", workers=2)
+    assert outcome.status == "completed" and outcome.computed == 400 and outcome.failed == 0
+    rows = pq.read_table(tmp_path / "out" / "results.parquet").to_pylist()
+    (curve,) = diagram.hopf
+    radius, speed = track_centre(curve.parameters[:, 0], curve.parameters[:, 1], BASE.l)
+    # close the curve along the bottom of the map (it runs from the left edge R = 15 m round
+    # to the slowest speed line); in (ln R, v), where it is smooth
+    corner = [(np.log(radius[-1]), 0.0), (np.log(0.99 * radius[0]), 0.0),
+              (np.log(0.99 * radius[0]), speed[0])]
+    region = Polygon(np.vstack([np.column_stack([np.log(radius), speed]), corner]))
+    decided = 0
+    for r in rows:
+        # the interpolated gamma, FN at the point (the table's, not the model file's)
+        assert r["gamma"] == pytest.approx(float(_table_gamma(r["radius"], r["speed"])))
+        if abs(r["growth_rate_per_s"]) < 0.02:   # 1/s: within ~one grid step of the curve
+            continue
+        inside = region.contains_point((np.log(r["radius"]), r["speed"]))
+        assert inside == (r["growth_rate_per_s"] > 0), (r["radius"], r["speed_kmh"])
+        decided += 1
+    assert decided > 350
+
+
+def _table_gamma(radius: float, speed: float) -> float:
+    return load_curving_table(TABLE).gamma_at(radius, speed)[0]

@@ -15,6 +15,7 @@ curving), the third map of issue 13.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Literal
 
@@ -42,6 +43,10 @@ class MinimalOptions:
     wheel_diameter: float = param(
         "", "m", "running-circle diameter for the polygon order (24); 0.68 m = 2 x the "
         "generic bogie's wheel_radius", "positive", default=0.68)
+    curving: str = param(
+        "", "-", "steady-curving results (directory or results.parquet) whose gamma, FN "
+        "replace the model's at each point's (rC, v_outer); empty: the model's own",
+        default="")
 
 
 def linear_outputs(p: MinimalParams, law: str, wheel_diameter: float,
@@ -69,13 +74,42 @@ def linear_outputs(p: MinimalParams, law: str, wheel_diameter: float,
     }
 
 
-def _params(base: Path, params: dict[str, Any]) -> MinimalParams:
-    return load_minimal(base, list(params.items()))
+def _params(base: Path, params: dict[str, Any], options: MinimalOptions | None = None
+            ) -> MinimalParams:
+    p = load_minimal(base, list(params.items()))
+    if options is None or not options.curving:
+        return p
+    derived = _curving_table(options.curving).overrides(p.l)
+    return load_minimal(base, [*params.items(), *derived(p.rC, p.v_outer).items()])
+
+
+@lru_cache(maxsize=4)
+def _curving_table(path: str):
+    # read once per worker process (the table is small; the interpolant is built once)
+    from trambogie.sweep.curving_table import load_curving_table
+
+    return load_curving_table(path)
+
+
+def _base_record(base: Path, fixed: dict[str, Any], options: MinimalOptions) -> dict[str, Any]:
+    """The resolved base for the points' keys; with ``curving``, the table's content hash
+    too (a recomputed map 1 recomputes the points, a moved one does not)."""
+    record = as_dict(_params(base, fixed))
+    if options.curving:
+        import hashlib
+
+        record["curving_sha256"] = hashlib.sha256(
+            Path(_curving_table(options.curving).source).read_bytes()).hexdigest()
+    return record
 
 
 def _compute(base: Path, params: dict[str, Any], options: MinimalOptions,
              artefacts: Path | None) -> dict[str, Any]:
-    return linear_outputs(_params(base, params), options.law, options.wheel_diameter)
+    p = _params(base, params, options)
+    out = linear_outputs(p, options.law, options.wheel_diameter)
+    if options.curving:
+        out.update({"gamma": p.gamma, "FN": p.FN})
+    return out
 
 
 MINIMAL_LINEAR = PointKind(
@@ -83,8 +117,8 @@ MINIMAL_LINEAR = PointKind(
     options=MinimalOptions,
     batch_size=200,
     knows=lambda name: knows_field(MinimalParams, name),
-    base_record=lambda base, fixed, options: as_dict(_params(base, fixed)),
-    check=lambda base, params, options: _params(base, params) and None,
+    base_record=lambda base, fixed, options: _base_record(base, fixed, options),
+    check=lambda base, params, options: _params(base, params, options) and None,
     compute=_compute,
 )
 

@@ -383,7 +383,8 @@ def draw_growth_plane(ax, table: SweepTable, x: str, y: str, minimal: bool) -> N
                          cmap="RdBu_r", norm=norm)
     ax.figure.colorbar(mesh, ax=ax, label="growth rate of the least-damped mode [1/s]")
     _zero_contour(ax, xs * fx, ys * fy, Z, colors="k", linewidths=2.0)
-    ax.plot([], [], "k-", lw=2, label="detailed: zero growth")
+    ax.plot([], [], "k-", lw=2, label="minimal model: zero growth (Hopf curve)"
+            if table.kind == "minimal_linear" else "detailed: zero growth")
     if minimal and table.has("minimal_growth_rate_per_s"):
         _, _, Zm = table.grid(x, y, "minimal_growth_rate_per_s")
         _zero_contour(ax, xs * fx, ys * fy, Zm, colors="tab:red", linewidths=1.6,
@@ -400,8 +401,9 @@ def draw_growth_plane(ax, table: SweepTable, x: str, y: str, minimal: bool) -> N
                 color="tab:red", ms=5, label="minimal model unstable")
     if x == "radius" and y == "speed":
         rr = np.geomspace(xs.min(), xs.max(), 100)
-        ax.plot(rr, np.sqrt(LATERAL_LIMIT * rr) * KMH, "k:", lw=1.5,
-                label=f"{LATERAL_LIMIT} m/s²")
+        vl = np.sqrt(LATERAL_LIMIT * rr)
+        keep = vl <= ys.max() * 1.02       # within the map
+        ax.plot(rr[keep], vl[keep] * KMH, "k:", lw=1.5, label=f"{LATERAL_LIMIT} m/s²")
     _scale_axis(ax, table, x, "x", fx)
     _scale_axis(ax, table, y, "y", fy)
     ax.set_title("growth rate Re λ (red: self-excited)", fontsize=9)
