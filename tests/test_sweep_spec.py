@@ -216,14 +216,22 @@ def test_cli_lists_points_and_reports_bad_input_in_one_line(tmp_path, capsys):
     assert "--workers applies to the local cluster" in capsys.readouterr().err
 
 
-def test_shipped_sweeps_load_by_name_and_list_their_description():
+def test_shipped_sweeps_load_by_name_and_list_their_description(tmp_path, monkeypatch):
     """Every preset is found by its name (as from an installed package) and `trambogie
-    list sweeps` shows its ``description``."""
+    list sweeps` shows its ``description``; minimal_rv_map, run before map 1 exists, says
+    which results it needs."""
     from trambogie.commands.listing import listing
 
+    monkeypatch.chdir(tmp_path)
     rows = {r["name"]: r for r in listing(("sweeps",))["sweeps"]}
-    assert {"curving_map", "self_excitation_map", "friction_map", "time_checks"} <= set(rows)
+    assert {"curving_map", "self_excitation_map", "friction_map", "time_checks",
+            "minimal_rv_map"} <= set(rows)
     for name, row in rows.items():
         spec = load_sweep(name)
         assert row["description"] == spec.description and spec.description, name
+        if name == "minimal_rv_map":
+            with pytest.raises(UserError, match=r"\[options\] curving results/sweeps/"
+                                                r"self_excitation_map: no such file"):
+                prepare(spec)
+            continue
         assert prepare(spec).keys, name

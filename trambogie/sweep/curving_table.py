@@ -136,24 +136,25 @@ def track_centre(rC, v_outer, track_width: float):
     return radius, np.asarray(v_outer, dtype=float) * radius / np.asarray(rC, dtype=float)
 
 
-def load_curving_table(path: str | Path) -> CurvingTable:
+def load_curving_table(path: str | Path, what: str = "--curving") -> CurvingTable:
     """The converged, successful points of a steady-curving sweep.
 
     ``path``: a sweep results directory (``OUT`` of ``trambogie sweep``) or its
-    ``results.parquet``.  Errors name the file and what is missing.
+    ``results.parquet``; ``what`` names the option in messages.  Errors name the file and
+    what is missing.
     """
     path = Path(path)
     file = path / "results.parquet" if path.is_dir() else path
     if not file.is_file():
-        raise UserError(f"--curving {path}: no such file or sweep results directory "
-                        "(run `trambogie sweep curving_map` first)")
+        raise UserError(f"{what} {path}: no such file or sweep results directory (run "
+                        "`trambogie sweep curving_map` or `self_excitation_map` first)")
     try:
         table = pq.read_table(file)
     except Exception as exc:  # noqa: BLE001 - pyarrow raises several types for a bad file
-        raise UserError(f"--curving {file}: not a Parquet table ({exc})") from None
+        raise UserError(f"{what} {file}: not a Parquet table ({exc})") from None
     missing = [c for c in REQUIRED if c not in table.column_names]
     if missing:
-        raise UserError(f"--curving {file}: no column {', '.join(missing)} (a table of "
+        raise UserError(f"{what} {file}: no column {', '.join(missing)} (a table of "
                         "`compute = \"curving\"` or \"self_excitation\" is needed)")
     data = table.to_pydict()
     n = table.num_rows
@@ -162,18 +163,18 @@ def load_curving_table(path: str | Path) -> CurvingTable:
     rows = [k for k in range(n) if status[k] == "ok" and converged[k]
             and all(data[c][k] is not None and np.isfinite(data[c][k]) for c in REQUIRED)]
     if len(rows) < MIN_POINTS:
-        raise UserError(f"--curving {file}: {len(rows)} converged points, need at least "
+        raise UserError(f"{what} {file}: {len(rows)} converged points, need at least "
                         f"{MIN_POINTS} over radius and speed")
     cols = {c: np.array([data[c][k] for k in rows], dtype=float) for c in REQUIRED}
     gamma = cols["aoa_leading"]
     if not (np.all(gamma < 0) or np.all(gamma > 0)):
-        raise UserError(f"--curving {file}: the angle of attack changes sign or is zero "
+        raise UserError(f"{what} {file}: the angle of attack changes sign or is zero "
                         "(the map is not one of steady curving in one direction)")
     if np.any(cols["radius"] <= 0) or np.any(cols["speed"] <= 0):
-        raise UserError(f"--curving {file}: radius and speed must be positive (the "
+        raise UserError(f"{what} {file}: radius and speed must be positive (the "
                         "interpolation is over their logarithms)")
     if np.ptp(np.log(cols["radius"])) == 0 or np.ptp(cols["speed"]) == 0:
-        raise UserError(f"--curving {file}: the points do not span radius and speed (a map "
+        raise UserError(f"{what} {file}: the points do not span radius and speed (a map "
                         "over both is needed)")
     return CurvingTable(cols["radius"], cols["speed"], gamma, cols["inner_normal_force"],
                         str(file))

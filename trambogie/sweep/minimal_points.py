@@ -88,7 +88,7 @@ def _curving_table(path: str):
     # read once per worker process (the table is small; the interpolant is built once)
     from trambogie.sweep.curving_table import load_curving_table
 
-    return load_curving_table(path)
+    return load_curving_table(path, "[options] curving")
 
 
 def _base_record(base: Path, fixed: dict[str, Any], options: MinimalOptions) -> dict[str, Any]:
