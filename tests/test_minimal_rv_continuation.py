@@ -135,10 +135,13 @@ def test_hopf_curve_bounds_the_pointwise_minimal_map(table, diagram):
     assert max(unstable) < radius.max() < 1.2 * max(unstable)
 
 
-def test_cli_curving_plane_json(capsys):
+def test_cli_curving_plane_json_curves_and_figure(capsys, tmp_path):
     assert main(["minimal", "bifurcation2", "--curving", str(TABLE), "--no-lpc",
-                 "--json"]) == 0
+                 "--out", str(tmp_path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
+    assert (tmp_path / "hopf_0.npz").is_file()
+    assert (tmp_path / "rv_hopf.png").stat().st_size > 20_000
+    assert json.loads((tmp_path / "summary.json").read_text())["curving"]["points"] == 240
     assert out["parameters"] == ["rC", "v_outer"]
     assert out["curving"]["points"] == 240
     pts = out["hopf_curves"][0]["points"]
@@ -175,14 +178,25 @@ def _write(d: Path, cols: dict) -> Path:
     return path
 
 
-def test_cli_out_writes_curves_and_the_rv_figure(tmp_path, capsys):
-    assert main(["minimal", "bifurcation2", "--curving", str(TABLE), "--no-lpc",
-                 "--out", str(tmp_path)]) == 0
-    text = capsys.readouterr().out
-    assert "Hopf curve 0 over track-centre radius and speed" in text
-    assert "outside the table (extrapolated)" in text
-    assert (tmp_path / "hopf_0.npz").is_file()
-    assert (tmp_path / "rv_hopf.png").stat().st_size > 20_000
+def test_cli_text_names_the_table_and_the_extrapolated_points(capsys):
+    from trambogie.commands.minimal_bifurcation2 import _lines
+
+    result = json.loads(json.dumps({
+        "parameters": ["rC", "v_outer"], "range": [[15.75, 1000.75], [1.1, 27.8]],
+        "start": 4.15, "law": "polach", "messages": [], "bautin": [], "bogdanov_takens": [],
+        "zero_hopf": [], "lpc_curves": [], "wall_time_s": 1.0, "cpu_time_s": 1.0,
+        "curving": {"source": "t.parquet", "points": 240, "radius_range": [15, 1000],
+                    "speed_range": [1.1, 27.8], "interpolation": "cubic RBF"},
+        "hopf_curves": [{"stop_reasons": ["parameter_range", "parameter_range"], "points": [
+            {"rC": 15.75, "v_outer": 2.2, "radius": 15.0, "speed": 2.1, "gamma": -0.067,
+             "FN": 33369.0, "frequency_hz": 48.36, "hurwitz_h3_relative": 1e-10,
+             "inside_table": True},
+            {"rC": 100.75, "v_outer": 10.0, "radius": 100.0, "speed": 9.9, "gamma": -0.016,
+             "FN": 34200.0, "frequency_hz": 48.36, "hurwitz_h3_relative": 1e-10,
+             "inside_table": False}]}]}))
+    text = "\n".join(_lines(result))
+    assert "gamma(R, v), FN(R, v) from t.parquet (240 points" in text
+    assert "(extrapolated)" in text and "1 of 2 points outside the table" in text
 
 
 def test_preset_minimal_rv_map_on_two_workers_agrees_with_the_continued_curve(

@@ -115,3 +115,27 @@ def test_steady_state_does_not_depend_on_the_settle_step():
     for name in (k for k in fine if k.startswith("N_")):
         assert coarse[name] == pytest.approx(fine[name], abs=200.0)
     assert coarse["curving_regime"] == fine["curving_regime"]
+
+
+@pytest.mark.parametrize("preset", ["curving_map", "self_excitation_map"])
+def test_shipped_preset_runs_by_name_on_a_coarse_grid(preset, tmp_path, capsys):
+    """The presets themselves (by name, as from an installed package) on the coarse grid of
+    CI: two radii of the log axis (15 m and 1000 m) on the 10 km/h line, 2 workers.  The
+    full 240-point grids are the documented commands (README)."""
+    import json
+
+    from trambogie.cli import main
+
+    assert main(["sweep", preset, "--num", "radius=2", "--set", "speed_kmh=10",
+                 "--workers", "2", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "completed" and out["computed"] == 2 and out["failed"] == 0
+    rows = {r["radius"]: r for r in pq.read_table(tmp_path / "results.parquet").to_pylist()}
+    assert set(rows) == {15.0, 1000.0}
+    # the tight curve wedges the bogie (constrained: outer leading + inner trailing flange),
+    # the wide one runs on the outer leading flange alone (the regimes of Fig. 2)
+    assert rows[15.0]["curving_regime"].startswith("diagonal")
+    assert rows[1000.0]["curving_regime"].startswith("leading flange")
+    assert abs(rows[15.0]["aoa_leading"]) > 10 * abs(rows[1000.0]["aoa_leading"])
+    if preset == "self_excitation_map":
+        assert all(20.0 <= r["frequency_hz"] <= 200.0 for r in rows.values())
