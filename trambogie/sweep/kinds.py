@@ -9,6 +9,7 @@ minimal-model sweep never loads Exudyn.
 kind                      base             one point
 ========================  ===============  ====================================================
 ``minimal_linear``        minimal model    eigenvalues of eq. (7), Routh-Hurwitz, polygon order
+                                           (``[options] curving``: γ, F_N of a map-1 table)
 ``curving``               scenario         steady curving of the detailed bogie (Fig. 2)
 ``self_excitation``       scenario         ``curving`` + linearisation at the steady state
                                            (least-damped mode 20-200 Hz, polygon order) + the
