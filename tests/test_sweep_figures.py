@@ -76,3 +76,17 @@ def test_not_a_sweep_directory_is_a_clear_error(tmp_path):
     (tmp_path / "manifest.json").write_text(json.dumps({}))
     with pytest.raises(UserError):
         write_sweep_figures(tmp_path, tmp_path / "figs")
+
+
+def test_one_speed_line_is_drawn_as_a_line_without_layout_warnings(tmp_path):
+    """A coarse map over radius at one speed (the CI grid of the presets) is a curve of
+    growth rate against R, not a plane one row high (whose layout collapses)."""
+    import warnings
+
+    rows = [r for r in _curving_rows() if abs(r["speed_kmh"] - 10.0) < 1e-9]
+    assert len(rows) == 6
+    out = _write(tmp_path, rows)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        written = write_sweep_figures(out, tmp_path / "figs")
+    assert [p.name for p in written] == ["self_excitation_map.png"]

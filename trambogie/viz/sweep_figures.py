@@ -348,7 +348,8 @@ def figure_curving(table: SweepTable) -> Figure:
 # ---- self-excitation maps ------------------------------------------------------------------
 def _axis_names(table: SweepTable) -> tuple[str, str | None]:
     names = [a["name"] for a in table.axes]
-    if table.has("radius") and table.has("speed") and "radius" in names:
+    if (table.has("radius") and table.has("speed") and "radius" in names
+            and np.unique(table.col("speed")).size > 1):   # a plane, not one speed line
         return "radius", "speed"
     return names[0], (names[1] if len(names) > 1 else None)
 
@@ -468,8 +469,13 @@ def figure_growth(table: SweepTable, minimal: bool) -> Figure:
         ax = fig.subplots()
         X = table.col(x)
         order = np.argsort(X)
-        ax.plot(X[order] * _factor(x), table.col("growth_rate_per_s")[order], "-o")
+        ax.plot(X[order] * _factor(x), table.col("growth_rate_per_s")[order], "-o",
+                label="detailed" if table.kind != "minimal_linear" else "minimal model")
+        if minimal and table.has("minimal_growth_rate_per_s"):
+            ax.plot(X[order] * _factor(x), table.col("minimal_growth_rate_per_s")[order], "--s",
+                    color="tab:red", label="minimal model at the same operating point")
         ax.axhline(0.0, color="k", lw=0.8)
+        ax.legend(fontsize=8)
         _scale_axis(ax, table, x, "x", _factor(x))
         ax.set_ylabel("growth rate [1/s]")
         return fig
