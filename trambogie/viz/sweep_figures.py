@@ -574,7 +574,7 @@ def figure_rv_hopf(result: dict, radius: np.ndarray, speed: np.ndarray,
     if f:
         title += f"\n(frequency on the curve {np.mean(f):.2f} Hz; unstable inside the curve)"
     ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", framealpha=0.9)
     return fig
 
 
