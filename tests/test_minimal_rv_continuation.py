@@ -239,3 +239,10 @@ def test_preset_minimal_rv_map_on_two_workers_agrees_with_the_continued_curve(
 
 def _table_gamma(radius: float, speed: float) -> float:
     return load_curving_table(TABLE).gamma_at(radius, speed)[0]
+
+
+def test_cli_curving_with_other_parameters_is_one_clear_error(capsys):
+    assert main(["minimal", "bifurcation2", "--curving", str(TABLE),
+                 "--parameters", "cA_scale", "mu0"]) == 2
+    err = capsys.readouterr().err
+    assert "--curving: continues in rC v_outer" in err and "Traceback" not in err
