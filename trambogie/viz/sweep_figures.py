@@ -46,6 +46,12 @@ REGIMES = ("free", "leading flange", "diagonal", "chord")
 REGIME_COLOURS = ("#e5f5e0", "#9ecae1", "#fdae6b", "#bcbddc")
 REGIME_MARKERS = {"free": "o", "leading flange": "o", "diagonal": "s", "chord": "D"}
 KMH = 3.6
+# the regimes as the paper's Fig. 2 names them: "constrained curving" is the diagonal
+# position, the bogie wedged between the outer leading and the inner trailing flange
+REGIME_LABELS = {"free": "free curving (no flange contact)",
+                 "leading flange": "outer leading flange contact",
+                 "diagonal": "constrained curving (diagonal: + inner trailing flange)",
+                 "chord": "chord (outer leading + outer trailing flange)"}
 
 
 class SweepTable:
@@ -189,6 +195,7 @@ def draw_aoa_against_radius(ax, table: SweepTable) -> None:
             ax.plot(R[i], aoa[i], REGIME_MARKERS.get(base, "x"), ms=4.5, color=colour,
                     mfc=colour if filled else "white",
                     mec="k" if "guard lip" in str(regime[i]) else colour)
+    _regime_bands(ax, R, v, regime)
     rl, al = _limit_line(table, "aoa_leading")
     if rl.size:
         ax.plot(rl, np.abs(al) * 1e3, "k-", lw=2.4, label=f"{LATERAL_LIMIT} m/s² limit")
@@ -207,10 +214,29 @@ def draw_aoa_against_radius(ax, table: SweepTable) -> None:
     ax.set_xlabel("curve radius R [m]")
     ax.set_ylabel("|angle of attack| leading wheelset [mrad]")
     ax.set_title("(a) angle of attack; markers: ○ free, ● outer leading flange,\n"
-                 "■ diagonal (+ trailing inner flange), ◆ chord; black edge: guard lip",
-                 fontsize=9)
+                 "■ constrained (diagonal), ◆ chord; black edge: inner flange back on the "
+                 "guard lip; dashed: beyond 0.65 m/s²", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    ax.legend(fontsize=6.5, ncol=3, loc="lower left", framealpha=0.85)
+
+
+def _regime_bands(ax, R: np.ndarray, v: np.ndarray, regime: np.ndarray) -> None:
+    """Shade the radius ranges of each contact condition behind panel (a), as the regions of
+    the paper's Fig. 2: the regime at the slowest speed of each radius (the quasi-static
+    limit), band edges half-way (geometrically) between neighbouring radii."""
+    radii = np.unique(R)
+    if radii.size < 2:
+        return
+    slow = [_regime_base(regime[np.flatnonzero(R == r)[np.argmin(v[R == r])]]) for r in radii]
+    edges = np.concatenate([[radii[0]], np.sqrt(radii[1:] * radii[:-1]), [radii[-1]]])
+    labelled = set()
+    for k, name in enumerate(slow):
+        if name not in REGIMES:
+            continue
+        colour = REGIME_COLOURS[REGIMES.index(name)]
+        ax.axvspan(edges[k], edges[k + 1], color=colour, alpha=0.45, lw=0, zorder=0,
+                   label=None if name in labelled else REGIME_LABELS[name])
+        labelled.add(name)
 
 
 def _speed_colours(n: int) -> list:
@@ -249,7 +275,7 @@ def draw_regime_plane(ax, table: SweepTable) -> None:
                     edgecolor="0.4", hatch="///", lw=0, label="beyond the limit")
     for k, name in enumerate(REGIMES):
         if np.any(code == k):
-            ax.plot([], [], "s", color=REGIME_COLOURS[k], ms=8, label=name)
+            ax.plot([], [], "s", color=REGIME_COLOURS[k], ms=8, label=REGIME_LABELS[name])
     ax.set_xscale("log")
     if table.scale("speed") == "log":
         ax.set_yscale("log")
@@ -322,7 +348,8 @@ def figure_curving(table: SweepTable) -> Figure:
 # ---- self-excitation maps ------------------------------------------------------------------
 def _axis_names(table: SweepTable) -> tuple[str, str | None]:
     names = [a["name"] for a in table.axes]
-    if table.has("radius") and table.has("speed") and "radius" in names:
+    if (table.has("radius") and table.has("speed") and "radius" in names
+            and np.unique(table.col("speed")).size > 1):   # a plane, not one speed line
         return "radius", "speed"
     return names[0], (names[1] if len(names) > 1 else None)
 
@@ -357,7 +384,8 @@ def draw_growth_plane(ax, table: SweepTable, x: str, y: str, minimal: bool) -> N
                          cmap="RdBu_r", norm=norm)
     ax.figure.colorbar(mesh, ax=ax, label="growth rate of the least-damped mode [1/s]")
     _zero_contour(ax, xs * fx, ys * fy, Z, colors="k", linewidths=2.0)
-    ax.plot([], [], "k-", lw=2, label="detailed: zero growth")
+    ax.plot([], [], "k-", lw=2, label="minimal model: zero growth (Hopf curve)"
+            if table.kind == "minimal_linear" else "detailed: zero growth")
     if minimal and table.has("minimal_growth_rate_per_s"):
         _, _, Zm = table.grid(x, y, "minimal_growth_rate_per_s")
         _zero_contour(ax, xs * fx, ys * fy, Zm, colors="tab:red", linewidths=1.6,
@@ -374,8 +402,9 @@ def draw_growth_plane(ax, table: SweepTable, x: str, y: str, minimal: bool) -> N
                 color="tab:red", ms=5, label="minimal model unstable")
     if x == "radius" and y == "speed":
         rr = np.geomspace(xs.min(), xs.max(), 100)
-        ax.plot(rr, np.sqrt(LATERAL_LIMIT * rr) * KMH, "k:", lw=1.5,
-                label=f"{LATERAL_LIMIT} m/s²")
+        vl = np.sqrt(LATERAL_LIMIT * rr)
+        keep = vl <= ys.max() * 1.02       # within the map
+        ax.plot(rr[keep], vl[keep] * KMH, "k:", lw=1.5, label=f"{LATERAL_LIMIT} m/s²")
     _scale_axis(ax, table, x, "x", fx)
     _scale_axis(ax, table, y, "y", fy)
     ax.set_title("growth rate Re λ (red: self-excited)", fontsize=9)
@@ -440,8 +469,13 @@ def figure_growth(table: SweepTable, minimal: bool) -> Figure:
         ax = fig.subplots()
         X = table.col(x)
         order = np.argsort(X)
-        ax.plot(X[order] * _factor(x), table.col("growth_rate_per_s")[order], "-o")
+        ax.plot(X[order] * _factor(x), table.col("growth_rate_per_s")[order], "-o",
+                label="detailed" if table.kind != "minimal_linear" else "minimal model")
+        if minimal and table.has("minimal_growth_rate_per_s"):
+            ax.plot(X[order] * _factor(x), table.col("minimal_growth_rate_per_s")[order], "--s",
+                    color="tab:red", label="minimal model at the same operating point")
         ax.axhline(0.0, color="k", lw=0.8)
+        ax.legend(fontsize=8)
         _scale_axis(ax, table, x, "x", _factor(x))
         ax.set_ylabel("growth rate [1/s]")
         return fig
@@ -493,3 +527,83 @@ def figure_time_checks(table: SweepTable) -> Figure:
     ax.set_ylabel("simulated growth rate of ẏ_Rc [1/s] (▲: no growth phase to fit)")
     ax.set_title("time-simulation checks (green: the verdicts agree, red: they do not)")
     return fig
+
+
+# ---- the minimal model's Hopf curve over R x V (map 4) -------------------------------------
+def figure_rv_hopf(result: dict, radius: np.ndarray, speed: np.ndarray,
+                   stability: np.ndarray | None = None) -> Figure:
+    """The continued Hopf (and fold-of-cycles) curves of ``trambogie minimal bifurcation2
+    --curving`` over track-centre radius and speed, on the stored map's points.
+
+    Parameters
+    ----------
+    result : the command's summary (points with radius [m], speed [m/s], inside_table).
+    radius, speed : the curving table's points [m], [m/s].
+    stability : the map's point-wise minimal-model class ("stable", ...) if stored.
+    """
+    fig = Figure(figsize=(8.0, 6.0))
+    ax = fig.add_subplot()
+    if stability is not None:
+        unstable = np.array([s != "stable" for s in stability])
+        ax.plot(radius[~unstable], speed[~unstable] * KMH, ".", color="0.6", ms=4,
+                label="map point, minimal model stable")
+        ax.plot(radius[unstable], speed[unstable] * KMH, "+", color="tab:red", ms=6,
+                label="map point, minimal model unstable (point-wise, map 3)")
+    else:
+        ax.plot(radius, speed * KMH, ".", color="0.6", ms=4, label="map point")
+    for k, c in enumerate(result["hopf_curves"]):
+        _draw_curve(ax, c["points"], "k", 2.0, "Hopf curve (continued)" if k == 0 else None)
+    for k, c in enumerate(result["lpc_curves"]):
+        _draw_curve(ax, c["points"], "tab:blue", 1.6, "fold of cycles" if k == 0 else None)
+    for b in result["bautin"]:
+        r, v = _track_centre_of(b, result)
+        ax.plot(r, v * KMH, "*", color="tab:purple", ms=14,
+                label=f"Bautin point ({r:.1f} m, {v * KMH:.1f} km/h)")
+    rr = np.geomspace(radius.min(), radius.max(), 100)
+    ax.plot(rr, np.sqrt(LATERAL_LIMIT * rr) * KMH, "k:", lw=1.5, label=f"{LATERAL_LIMIT} m/s²")
+    ax.plot([], [], "k--", lw=1.2, label="dashed: γ, F_N extrapolated beyond the map")
+    ax.set_xscale("log")
+    ax.set_xlabel("curve radius R [m] (track centre)")
+    ax.set_ylabel("speed [km/h]")
+    ax.set_ylim(0, min(1.3 * float(speed.max() * KMH), float(
+        max(p["speed"] for c in result["hopf_curves"] for p in c["points"]) * KMH * 1.3)
+        if result["hopf_curves"] else float(speed.max() * KMH)))
+    ax.grid(True, which="both", alpha=0.3)
+    f = [p["frequency_hz"] for c in result["hopf_curves"] for p in c["points"]]
+    title = "minimal model, Hopf curve in R × V with γ(R, V), F_N(R, V) of the detailed map"
+    if f:
+        title += f"\n(frequency on the curve {np.mean(f):.2f} Hz; unstable inside the curve)"
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", framealpha=0.9)
+    return fig
+
+
+def _track_centre_of(item: dict, result: dict) -> tuple[float, float]:
+    """(R, v) of a codim-2 point given in (rC, v_outer): R = rC − l/2, v = v_outer R / rC."""
+    half = result.get("track_width", 1.5) / 2.0
+    r = item["rC"] - half
+    return r, item["v_outer"] * r / item["rC"]
+
+
+def _draw_curve(ax, pts: list[dict], colour: str, lw: float, label: str | None) -> None:
+    r = np.array([p["radius"] for p in pts])
+    v = np.array([p["speed"] for p in pts]) * KMH
+    inside = np.array([p["inside_table"] for p in pts])
+    # solid where the table is interpolated, dashed where extrapolated: one line per run of
+    # points on the same side, sharing their end points so that the curve is continuous
+    start = 0
+    for k in range(1, len(pts) + 1):
+        if k == len(pts) or inside[k] != inside[start]:
+            end = min(k + 1, len(pts))
+            ax.plot(r[start:end], v[start:end], "-" if inside[start] else "--", color=colour,
+                    lw=lw, label=label if start == 0 else None)
+            start = k
+
+
+def write_rv_hopf_figure(result: dict, radius, speed, stability, path: str | Path) -> Path:
+    """Draw :func:`figure_rv_hopf` into ``path``."""
+    fig = figure_rv_hopf(result, np.asarray(radius), np.asarray(speed),
+                         None if stability is None else np.asarray(stability, dtype=object))
+    FigureCanvasAgg(fig)
+    fig.savefig(path, dpi=DPI)
+    return Path(path)
