@@ -250,13 +250,17 @@ def _cases(fx: dict[str, str]) -> list[Case]:
                                                                "youngs_modulus"),
                       ("mu0=-1", "mu0"), ("A=2", "A"), ("method=foo", "method"),
                       ("axle_elements=1000", "axle_elements"), ("wheelbase=-1", "wheelbase"),
-                      ("output_period=1e-5", "output_period"), ("step_size=0", "step_size"),
+                      ("output_period=1e-5", "output_period"), ("step_size=-1e-4", "step_size"),
                       ("step_size=0.01", "step_size"), ("f_max=1e6", "f_max"),
                       ("spectral_radius=2", "spectral_radius"), ("model=nosuch.toml",
                                                                  "nosuch.toml"),
                       ("axle_poisson_ratio=0.7", "axle_poisson_ratio"),
                       ("t_end=1e6", "curve_length|t_end"), ("fastsim_grid=1000", "fastsim_grid")):
         add(f"run --set {item}", [*run, SCEN, *SHORT, "--set", item], mention=[key], fast=True)
+    # step_size = 0 is the documented "step of the accuracy preset" (scenario/config.py)
+    add("run --set step_size=0 (the preset's step)", [*run, SCEN, *SHORT, "--set", "step_size=0",
+                                                      "--out", fx["tmp"] + "/step0"],
+        expect="accept")
     add("run --set step_size=2e-3 (warn: period error)",
         [*run, SCEN, "--set", "step_size=2e-3", "--set", "output_period=2e-3", "--set",
          "f_max=200", *SHORT, "--out", fx["tmp"] + "/step2e-3"],
