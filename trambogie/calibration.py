@@ -208,6 +208,23 @@ class _Problem:
         return jac
 
 
+@dataclass(frozen=True)
+class _SafeEvaluate:
+    """``evaluate`` with its failures reported as :class:`CalibrationError` naming the
+    values; a module-level class, so that a process pool's ``map_fn`` can pickle it."""
+
+    evaluate: Evaluate
+
+    def __call__(self, values: dict[str, float]) -> Mapping[str, float]:
+        try:
+            return self.evaluate(values)
+        except CalibrationError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - reported with the values that caused it
+            raise CalibrationError(f"model evaluation failed at {values}: "
+                                   f"{type(exc).__name__}: {exc}") from exc
+
+
 def identifiability(S: np.ndarray, names: Sequence[str], rank_tolerance: float = 1e-2
                     ) -> tuple[np.ndarray, int, list[dict[str, float]]]:
     """Singular values, numerical rank and unidentified directions of a sensitivity matrix.
@@ -271,17 +288,8 @@ def calibrate(evaluate: Evaluate, parameters: Sequence[FreeParameter],
     lower = np.log(np.array([p.lower for p in parameters]) / prior)
     upper = np.log(np.array([p.upper for p in parameters]) / prior)
 
-    def safe_evaluate(values: dict[str, float]) -> Mapping[str, float]:
-        try:
-            return evaluate(values)
-        except CalibrationError:
-            raise
-        except Exception as exc:  # noqa: BLE001 - reported with the values that caused it
-            raise CalibrationError(f"model evaluation failed at {values}: "
-                                   f"{type(exc).__name__}: {exc}") from exc
-
-    problem = _Problem(safe_evaluate, parameters, targets, regularisation, diff_step, map_fn,
-                       on_evaluation)
+    problem = _Problem(_SafeEvaluate(evaluate), parameters, targets, regularisation, diff_step,
+                       map_fn, on_evaluation)
     x0 = np.zeros(len(parameters))
     if initial is not None:
         unknown = set(initial) - set(names)

@@ -1,4 +1,4 @@
-"""The axlebridge as a linear Timoshenko beam in a floating frame (compiled forces).
+"""The axlebridge as linear Timoshenko beams in a floating frame (compiled forces).
 
 An alternative to the geometrically exact beam elements of :mod:`.axlebridge` for the fast
 solver preset: the same nodes (``NodeRigidBodyRxyz``), the beam's mass lumped at them
@@ -26,12 +26,16 @@ and the generalized forces are Q = -Tᵀ (K d + D ḋ), ḋ = T q̇, with T = �
 Tᵀ D T; the geometric terms left out are of the order of the internal forces over the
 element length (~1e5 N/m against bending stiffnesses of 1e7-1e10 N/m).
 
+The axle may be straight or a portal (legs, stubs and crossbeam, each element with its own
+axes and section): K is assembled in global axes, and the node rotations θ_i are global
+rotation vectors relative to each node's reference, so the nodes' own frames do not enter.
+
 Element stiffness: the exact 12×12 matrix of a prismatic shear-deformable (Timoshenko)
 element (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, sec. 5.6) with
 Φ = 12 EI / (k G A L²), exact for end loads, so the beam's static compliance between its
-attachments does not depend on the mesh; D = t K as the section damping of the
-geometrically exact beam.  The lumped masses carry ρA times the tributary length and the
-rotary inertia of that segment (ρ J, ρ I and its length's m l²/3 about the node).
+attachments does not depend on the mesh; D = t K (``axle_damping_time``; the geometrically
+exact axle gets the same through connectors, :mod:`.axlebridge`).  The masses are lumped on
+the nodes by the HRZ scheme (:func:`trambogie.bogie.axlebridge._lumped_masses`).
 """
 
 from __future__ import annotations
@@ -71,23 +75,53 @@ def timoshenko_element(length: float, EA: float, GAy: float, GAz: float, GJ: flo
     return k
 
 
-def assemble_stiffness(positions: np.ndarray, local_axes: np.ndarray, section) -> np.ndarray:
+def constant_strain_element(length: float, EA: float, GAy: float, GAz: float, GJ: float,
+                            EIy: float, EIz: float) -> np.ndarray:
+    """Stiffness (12, 12) of Exudyn's geometrically exact (SE(3)) element linearised about its
+    straight, unstressed reference: strains constant along the element,
+    ε = Δu/L, γ_y = Δv/L - θ̄_z, γ_z = Δw/L + θ̄_y, κ = Δθ/L (θ̄ the mean of the end
+    rotations), energy ½ L Σ C_k e_k²: a one-point-integrated Timoshenko element.  Same DOF
+    order and section arguments as :func:`timoshenko_element` (checked against Exudyn's
+    linearisation in tests/test_bogie_beam.py)."""
+    L = length
+    rows = []  # (section stiffness, strain row B (12,))
+    for a, C in ((0, EA), (3, GJ), (4, EIy), (5, EIz)):
+        B = np.zeros(12)
+        B[a], B[a + 6] = -1.0 / L, 1.0 / L
+        rows.append((C, B))
+    for v, th, GA, sign in ((1, 5, GAy, -1.0), (2, 4, GAz, 1.0)):
+        B = np.zeros(12)
+        B[v], B[v + 6] = -1.0 / L, 1.0 / L
+        B[th] = B[th + 6] = 0.5 * sign
+        rows.append((GA, B))
+    return sum(L * C * np.outer(B, B) for C, B in rows)
+
+
+def assemble_chain_stiffness(positions: np.ndarray, element_axes, sections,
+                             element=timoshenko_element) -> np.ndarray:
     """Free-free stiffness (6n, 6n) in global axes of a chain of elements between
-    consecutive ``positions`` (n, 3) [m]; ``local_axes`` (3, 3): columns the element's
-    local (x, y, z) in global axes with x along the chain (the cross-section is round, so
-    only the x direction matters; y, z are those of the nodes' frames).
-    ``section``: :class:`~.axlebridge.SectionProperties`.
+    consecutive ``positions`` (n, 3) [m].  ``element_axes``: per element a (3, 3) matrix
+    whose columns are its local (x, y, z) in global axes, x along the element;
+    ``sections``: per element a :class:`~.axlebridge.Section` (EI about local y, EI_other
+    about local z); ``element``: :func:`timoshenko_element` or
+    :func:`constant_strain_element`.
     """
     n = positions.shape[0]
     K = np.zeros((NODE_COORDINATES * n, NODE_COORDINATES * n))
-    rot = np.kron(np.eye(4), np.asarray(local_axes, float))  # local -> global, 12 x 12
-    for i in range(n - 1):
+    for i, (axes, sec) in enumerate(zip(element_axes, sections, strict=True)):
+        rot = np.kron(np.eye(4), np.asarray(axes, float))  # local -> global, 12 x 12
         L = float(np.linalg.norm(positions[i + 1] - positions[i]))
-        k_local = timoshenko_element(L, section.EA, section.GA_shear, section.GA_shear,
-                                     section.GJ, section.EI, section.EI)
+        k_local = element(L, sec.EA, sec.GA_shear, sec.GA_shear, sec.GJ, sec.EI, sec.EI_other)
         sl = slice(NODE_COORDINATES * i, NODE_COORDINATES * (i + 2))
         K[sl, sl] += rot @ k_local @ rot.T
     return K
+
+
+def assemble_stiffness(positions: np.ndarray, local_axes: np.ndarray, section) -> np.ndarray:
+    """:func:`assemble_chain_stiffness` of a straight chain of one section, every element
+    with the local axes ``local_axes``."""
+    m = positions.shape[0] - 1
+    return assemble_chain_stiffness(positions, [local_axes] * m, [section] * m)
 
 
 @njit(cache=True)
@@ -291,25 +325,29 @@ class FloatingFrameAxle:
     frame : index of the node that carries the floating frame (the middle node).
     K : (6n, 6n) free-free stiffness in global axes at the reference; damping_time : t of
         D = t K [s].
+    damping_stiffness : the K of D = t K if it is not ``K`` (the geometrically exact axle:
+        ``K`` zero - Exudyn's elements carry the elasticity - and the damping that of their
+        linearised stiffness, :func:`constant_strain_element`).
 
     :meth:`combine` joins axles of equal node count into one provider (one compiled call).
     """
 
     def __init__(self, reference: np.ndarray, frame: int, K: np.ndarray,
-                 damping_time: float) -> None:
+                 damping_time: float, damping_stiffness: np.ndarray | None = None) -> None:
         reference = np.ascontiguousarray(reference, dtype=float)
         n = reference.shape[0]
         keep = np.array([k for k in range(NODE_COORDINATES * n)
                          if k // NODE_COORDINATES != frame])
-        K_reduced = np.ascontiguousarray(K[np.ix_(keep, keep)])
-        self._set([reference], [int(frame)], [K_reduced], damping_time)
+        Kd = K if damping_stiffness is None else damping_stiffness
+        self._set([reference], [int(frame)], [K[np.ix_(keep, keep)]],
+                  [damping_time * Kd[np.ix_(keep, keep)]], damping_time)
 
-    def _set(self, references, frames, Ks, damping_time: float) -> None:
+    def _set(self, references, frames, Ks, Ds, damping_time: float) -> None:
         self.references = np.ascontiguousarray(references)
         self.frames = np.array(frames, dtype=np.int64)
         self.Ks = np.ascontiguousarray(Ks)
         self.damping_time = damping_time
-        self.Ds = damping_time * self.Ks
+        self.Ds = np.ascontiguousarray(Ds)
         self.damped = damping_time > 0.0
         self.nodes_per_axle = self.references.shape[1]
         self.size = NODE_COORDINATES * self.nodes_per_axle * self.references.shape[0]
@@ -322,7 +360,8 @@ class FloatingFrameAxle:
                              "and damping")
         out = cls.__new__(cls)
         out._set([r for a in axles for r in a.references], [f for a in axles for f in a.frames],
-                 [k for a in axles for k in a.Ks], axles[0].damping_time)
+                 [k for a in axles for k in a.Ks], [d for a in axles for d in a.Ds],
+                 axles[0].damping_time)
         return out
 
     def force(self, q: np.ndarray, qt: np.ndarray, out: np.ndarray) -> None:

@@ -257,7 +257,7 @@ class BogieModel:
         elastic = [beam for beam in h.axles.values() if beam.elastic is not None]
         if elastic:
             providers.append((FloatingFrameAxle.combine([b.elastic for b in elastic]),
-                              [n for b in elastic for n in b.nodes]))
+                              [n for b in elastic for n in b.line]))
         h.compiled = CompiledForces(providers)
         h.rim_object = h.compiled.add_to(mbs, "contact")
 

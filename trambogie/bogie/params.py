@@ -85,11 +85,36 @@ class BogieParams:
         "axle", "-", "factor on the bending stiffness EI of the section (variants 0.8, 1.5, 4)",
         "positive", default=1.0)
     axle_drop: float = param(
-        "axle", "m", "portal axlebridge: crossbeam below the hub centres (0: straight beam)",
+        "axle", "m", "portal axlebridge: crossbeam axis below the hub centres, the length of "
+        "its legs (0: straight beam)",
         "nonnegative", default=0.0)
     axle_damping_time: float = param(
-        "axle", "s", "stiffness-proportional material damping of the section (D = t K)",
-        "nonnegative")
+        "axle", "s", "stiffness-proportional material and joint damping of the axlebridge's "
+        "elasticity (D = t K: damping ratio t w / 2 at w)", "nonnegative")
+    # ---- portal (cranked) axlebridge: separate parts, each with its own section ----------
+    leg_inset: float = param(
+        "axle", "m", "portal axlebridge: lateral distance of each leg's axis inboard of its "
+        "wheel's hub centre; the hub's bearing sits on a stub axle of this length on the leg "
+        "top (0: the leg stands in the wheel plane)", "nonnegative", default=0.0)
+    crossbeam_bending_stiffness: tuple[float, ...] = param(
+        "axle", "N m^2", "EI of the crossbeam before axle_stiffness_scale [about the "
+        "longitudinal axis x (vertical bending: wheel camber), about its other principal axis "
+        "(horizontal bending)]; empty: axle_bending_stiffness or the circle of axle_diameter",
+        default=())
+    crossbeam_mass_per_length: float = param(
+        "axle", "kg/m", "mass per length of the crossbeam (0: steel circle of axle_diameter); "
+        "its steel area is this over axle_density", "nonnegative", default=0.0)
+    leg_bending_stiffness: tuple[float, ...] = param(
+        "axle", "N m^2", "EI of each leg and stub axle before axle_stiffness_scale [about the "
+        "longitudinal axis x (the leg's lateral bending, the stub's camber), about its other "
+        "principal axis]; empty: the crossbeam's", default=())
+    leg_mass_per_length: float = param(
+        "axle", "kg/m", "mass per length of the legs and stub axles (0: the crossbeam's)",
+        "nonnegative", default=0.0)
+    cA_scale: float = param(
+        "axle", "-", "the paper's effective axle stiffness variant: target factor on the "
+        "reduced c_A of the minimal model; axle_stiffness_scale is solved for when a scenario "
+        "is loaded (trambogie/bogie/calibrate.py; masses unchanged)", "positive", default=1.0)
     # ---- wheels ---------------------------------------------------------------------------
     hub_mass: float = param("wheel", "kg", "wheel hub (with bearing) mass", "positive")
     hub_inertia: tuple[float, ...] = param(
@@ -133,16 +158,55 @@ class BogieParams:
         if not self.axle_drop < self.wheel_radius - 0.05:
             raise ParameterError(f"{source}: parameter 'axle_drop' = {self.axle_drop} m must "
                                  f"leave 50 mm above the rail (< {self.wheel_radius - 0.05} m)")
+        self._validate_portal(source)
         if self.wheelbase < 2.0 * self.wheel_radius:
             raise ParameterError(f"{source}: parameter 'wheelbase' = {self.wheelbase} m is "
                                  "smaller than a wheel diameter")
 
+    def _validate_portal(self, source: str) -> None:
+        """The portal keys: two positive EI each, legs only on a portal, primaries on the
+        crossbeam, and cA_scale not combined with the raw EI factor it solves for."""
+        for name in ("crossbeam_bending_stiffness", "leg_bending_stiffness"):
+            vals = getattr(self, name)
+            if vals and (len(vals) != 2 or not all(math.isfinite(v) and v > 0 for v in vals)):
+                raise ParameterError(f"{source}: parameter {name!r} must be empty or 2 positive "
+                                     "values [about x, about the other axis] N m^2")
+        if self.axle_drop == 0.0 and (self.leg_inset > 0 or self.leg_bending_stiffness
+                                      or self.leg_mass_per_length > 0):
+            raise ParameterError(f"{source}: parameters 'leg_inset', 'leg_bending_stiffness' and "
+                                 "'leg_mass_per_length' need a portal axlebridge (axle_drop > 0)")
+        if not self.leg_inset < 0.5 * self.wheel_spacing - self.primary_offset + 1e-12:
+            raise ParameterError(
+                f"{source}: parameter 'leg_inset' = {self.leg_inset} m puts the legs inside the "
+                f"primary springs (primary_offset {self.primary_offset} m); at most "
+                f"{0.5 * self.wheel_spacing - self.primary_offset:.6g} m")
+        if self.cA_scale != 1.0 and self.axle_stiffness_scale != 1.0:
+            raise ParameterError(f"{source}: give 'cA_scale' (solved for the section scale) or "
+                                 "'axle_stiffness_scale' (the raw EI factor), not both")
+
     # ---- derived quantities -------------------------------------------------------------
     @property
+    def crossbeam_length(self) -> float:
+        """Length of the crossbeam between the legs (the whole axle if straight) [m]."""
+        return self.wheel_spacing - 2.0 * self.leg_inset
+
+    @property
+    def crossbeam_mass_per_length_used(self) -> float:
+        """ρ A of the crossbeam [kg/m] (the solid circle unless given)."""
+        return (self.crossbeam_mass_per_length
+                or self.axle_density * math.pi * self.axle_diameter**2 / 4)
+
+    @property
+    def leg_mass_per_length_used(self) -> float:
+        """ρ A of a leg and stub axle [kg/m] (the crossbeam's unless given)."""
+        return self.leg_mass_per_length or self.crossbeam_mass_per_length_used
+
+    @property
     def axle_mass(self) -> float:
-        """Mass of one axlebridge ρ A (L + 2 drop) [kg] (crossbeam and legs)."""
-        length = self.wheel_spacing + 2.0 * self.axle_drop
-        return self.axle_density * math.pi * self.axle_diameter**2 / 4 * length
+        """Mass of one axlebridge [kg]: crossbeam, two legs of the drop's length and two stub
+        axles of ``leg_inset``."""
+        legs = 2.0 * (self.axle_drop + self.leg_inset) * self.leg_mass_per_length_used
+        return self.crossbeam_mass_per_length_used * self.crossbeam_length + legs
 
     @property
     def wheelset_mass(self) -> float:
