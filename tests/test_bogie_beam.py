@@ -87,15 +87,15 @@ def test_rim_on_clamped_hub_closed_forms():
     assert f == pytest.approx(np.array(expected) / (2 * math.pi), rel=1e-5)
 
 
-def _beam_model(p, mesh="uniform", model="geometrically_exact"):
+def _beam_model(p, mesh="uniform", model="geometrically_exact", compiled=True):
     from trambogie.bogie.compiled_forces import CompiledForces
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     mbs.CreateGround()
     beam = build_axlebridge(mbs, p, (0.0, 0.0, p.wheel_radius), 0.0, gravity=0.0, mesh=mesh,
                             model=model)
-    if beam.elastic is not None:
-        CompiledForces([(beam.elastic, beam.nodes)]).add_to(mbs)
+    if compiled and beam.elastic is not None:
+        CompiledForces([(beam.elastic, beam.line)]).add_to(mbs)
     mbs.Assemble()
     return sc, mbs, beam
 
@@ -114,14 +114,15 @@ def _complex_modes(mbs) -> np.ndarray:
 def test_geometrically_exact_beam_is_undamped_whatever_the_section_says():
     # Exudyn 1.13.6's ObjectBeamGeometricallyExact does not use BeamSection.dampingMatrix
     # (trambogie.bogie.axlebridge.SECTION_DAMPING_APPLIED): the model's axle_damping_time
-    # (D = t K, zeta = t w / 2 = 0.17 at the 345 Hz bending mode) has no effect, in the
-    # linearisation (below) as in time integration.  If a new Exudyn starts applying it, the
-    # axles of both solver presets must be revisited together (the floating-frame axle
-    # leaves its damping out to match).
+    # (D = t K, zeta = t w / 2 = 0.17 at the 345 Hz bending mode) has no effect on the
+    # element itself, in the linearisation (below) as in time integration; the model adds
+    # D = t K as compiled forces (tests/test_bogie_axle_damping.py checks the decay rate).
+    # If a new Exudyn starts applying the section's damping, it would count twice.
     from trambogie.bogie import axlebridge
     p = load_bogie()
     assert p.axle_damping_time > 0
-    _, mbs, _ = _beam_model(p)
+    _, mbs, beam = _beam_model(p, compiled=False)
+    assert beam.elastic is not None  # the damping the model adds instead
     lam = _complex_modes(mbs)[:2]  # the first bending pair
     assert np.all(np.abs(lam.real) < 1e-6 * np.abs(lam))
     assert axlebridge.SECTION_DAMPING_APPLIED is False

@@ -37,9 +37,10 @@ rigid motion, exact to first order in the deformation.  Closed form (tests): a f
 bending mode ω decays at σ = t ω² / 2 (ζ = t ω / 2).
 
 Nodes are ``NodeRigidBodyRxyz``: the crossbeam's and the stubs' with reference rotation
-Rz(π/2) (node x = global y), the legs' (geometrically exact only) Rx(-π/2) Rz(π/2) (node x
-down the leg), so that the yaw of the axle in a curve is their third angle and no
-Tait-Bryan singularity is reached; the floating-frame axle's nodes are all Rz(π/2).
+Rz(π/2) (node x = global y), the legs' (geometrically exact only) Rx(∓π/2) Rz(π/2) (node x
+along the leg, from the right hub down and up to the left hub), so that the yaw of the axle
+in a curve is their third angle and no Tait-Bryan singularity is reached; the
+floating-frame axle's nodes are all Rz(π/2).
 
 Why the sections set the *lateral* stiffness of the wheel: a lateral force at the rail acts
 r0 below the hub centre; on a straight axle its moment bends the axle in the vertical plane
@@ -57,6 +58,7 @@ from dataclasses import dataclass
 import exudyn as exu
 import exudyn.utilities as eu
 import numpy as np
+from exudyn.rigidBodyUtilities import RotXYZ2RotationMatrix
 
 from trambogie.bogie.axle_kernel import (
     FloatingFrameAxle,
@@ -180,10 +182,13 @@ def free_free_bending_frequency(p: BogieParams) -> float:
     return BETA1_FREE_FREE**2 / (2 * math.pi * L**2) * math.sqrt(s.EI / s.mass_per_length)
 
 
-LEG_ROTATION = np.array([[0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]])
-# Rx(-pi/2) Rz(pi/2): leg node x = global -z (down the leg), y = -x, z = +y; Rxyz angles
-# (-pi/2, 0, pi/2) keep the second Tait-Bryan angle away from +-pi/2 when the axle yaws
-LEG_ANGLES = (-0.5 * math.pi, 0.0, 0.5 * math.pi)
+# Leg nodes (geometrically exact only): node x along the element from its first to its
+# second node, as Exudyn's element needs (its strains are measured along the nodes' x), y =
+# -vehicle x as on the crossbeam.  The right leg runs down from the hub (Rx(-pi/2) Rz(pi/2):
+# x = global -z), the left leg up to the hub (Rx(pi/2) Rz(pi/2): x = +z); both keep the
+# second Tait-Bryan angle away from +-pi/2 when the axle yaws.
+LEG_DOWN_ANGLES = (-0.5 * math.pi, 0.0, 0.5 * math.pi)
+LEG_UP_ANGLES = (0.5 * math.pi, 0.0, 0.5 * math.pi)
 # Elements per leg and per stub axle.  Geometrically exact elements have constant strain:
 # a leg under the wheel's lateral force carries the moment F z, linear along it, and four
 # elements put its tip compliance within 0.3 % of Timoshenko's closed form (two: 1.2 %;
@@ -356,8 +361,8 @@ class _Geometry:
         leg = section_of(p, "leg")
         zs = np.linspace(z0, self.zc, LEG_ELEMENTS[model] + 1)
         half_c, half_w = 0.5 * p.crossbeam_length, 0.5 * p.wheel_spacing
-        right_leg = _Part(np.array([(x, y0 - half_c, z) for z in zs]), leg, LEG_ANGLES)
-        left_leg = _Part(np.array([(x, y0 + half_c, z) for z in zs[::-1]]), leg, LEG_ANGLES)
+        right_leg = _Part(np.array([(x, y0 - half_c, z) for z in zs]), leg, LEG_DOWN_ANGLES)
+        left_leg = _Part(np.array([(x, y0 + half_c, z) for z in zs[::-1]]), leg, LEG_UP_ANGLES)
         self.parts = [right_leg, self.cross, left_leg]
         if p.leg_inset > 0.0:
             ys = np.linspace(half_w, half_c, STUB_ELEMENTS[model] + 1)
@@ -416,7 +421,8 @@ def _geometrically_exact(mbs, p: BogieParams, g: _Geometry, speed: float,
 
 
 def _rotation(angles) -> np.ndarray:
-    return NODE_ROTATION if tuple(angles) == NODE_ANGLES else LEG_ROTATION
+    """Rotation matrix Rx(a) Ry(b) Rz(c) of a node's reference angles."""
+    return np.asarray(RotXYZ2RotationMatrix(list(angles)))
 
 
 def _floating_frame(mbs, p: BogieParams, g: _Geometry, speed: float,

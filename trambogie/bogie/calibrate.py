@@ -24,6 +24,9 @@ import numpy as np
 
 from trambogie.bogie import reduce as bogie_reduce
 from trambogie.bogie.modes import Linearisation
+from trambogie.reduction import (DEFAULT_BAND_HZ, SecondOrderSystem, band_grid, chain_from_modes,
+                                 decompose, rank_modes)
+from trambogie.reduction.identify import DEGENERATE_HZ
 
 TARGET_NAMES = ("f1", "m1", "zeta1", "f2", "m2", "zeta2")
 STABILITY_BAND_HZ = (20.0, 200.0)
@@ -82,11 +85,12 @@ def _body_groups(model) -> dict[str, list[int]]:
     return groups
 
 
-def curve_modes(model, band_hz: tuple[float, float] = STABILITY_BAND_HZ) -> list[CurveMode]:
+def curve_modes(model, band_hz: tuple[float, float] = STABILITY_BAND_HZ,
+                lin: Linearisation | None = None) -> list[CurveMode]:
     """Every oscillatory mode in ``band_hz`` of ``model`` linearised about its current state
     with all contact forces, by frequency, with its kinetic-energy split per body group
     (full mass matrix, q = basis z)."""
-    lin = Linearisation(model)
+    lin = lin or Linearisation(model)
     with _one_thread():
         M_full = np.asarray(model.mbs.ComputeLinearizedSystem(
             lin.settings, projectIntoConstraintNullspace=False)[0])
@@ -115,11 +119,12 @@ def _one_thread():
 class Evaluation:
     """One parameter point: the reduction's two modes and every 20-200 Hz mode with creep.
 
-    targets : {f1, m1, zeta1, f2, m2, zeta2} of the reduction (identified modes);
-    chain : the reduced 2-DOF chain (mA, mR, cA, cR, dA, dR); hub_rim_ratio : η of the two
-    modes; modes : :class:`CurveMode` list; mode1_members : frequencies [Hz] of the exact
-    decomposition's members of mode 1 (a near-degenerate pair has two); wheel_load : static
-    mean wheel load [N].
+    targets : {f1, m1, zeta1, f2, m2, zeta2} of the two identified modes; chain : the 2-DOF
+    chain from them (mA, mR, cA, cR, dA, dR); hub_rim_ratio : η of the two modes;
+    modes : :class:`CurveMode` list (empty unless asked for); mode1_members /
+    mode2_members : frequencies [Hz] of the decomposition's members of each mode (a
+    near-degenerate pair has two); creep_damping : the inner leading contact's κ [N s/m];
+    wheel_load : static mean wheel load [N].
     """
 
     targets: dict[str, float]
@@ -132,11 +137,14 @@ class Evaluation:
     wheel_load: float
     extra: dict = field(default_factory=dict)
 
-    def unstable(self, exclude_mode1: bool = True, margin: float = 0.0) -> list[CurveMode]:
-        """Modes with growth rate above ``-margin`` [1/s], without mode 1's members."""
-        skip = self.mode1_members if exclude_mode1 else []
-        return [m for m in self.modes if m.growth_rate > -margin
-                and not any(abs(m.frequency_hz - f) < 0.6 for f in skip)]
+    def others(self) -> list[CurveMode]:
+        """The 20-200 Hz modes with creep other than mode 1's members."""
+        return [m for m in self.modes
+                if not any(abs(m.frequency_hz - f) < 0.6 for f in self.mode1_members)]
+
+    def unstable(self, margin: float = 0.0) -> list[CurveMode]:
+        """Modes other than mode 1's with growth rate above ``-margin`` [1/s]."""
+        return [m for m in self.others() if m.growth_rate > -margin]
 
     def mode1_growth(self) -> float:
         """The largest growth rate [1/s] with creep among mode 1's members (reported only)."""
@@ -154,38 +162,60 @@ class Evaluation:
                 "other_unstable": [m.as_dict() for m in self.unstable()], **self.extra}
 
 
-def evaluate_model(model, with_modes: bool = True) -> Evaluation:
-    """Reduce a model settled in the curve and list its modes (the calibration's model)."""
-    red = bogie_reduce.reduce_model(model)
-    modes = [g.mode for g in red.identification.modes]
+def exact_reduction(model, band_hz: tuple[float, float] = DEFAULT_BAND_HZ,
+                    with_modes: bool = False) -> Evaluation:
+    """The reduction's two modes of a model settled in the curve, from the exact modal
+    decomposition instead of the rational fit (the calibration's cheap evaluation).
+
+    What is equivalent: :func:`trambogie.bogie.reduce.reduce_model` samples the receptance
+    H(s) = Σ C vᵢ wᵢᵀ B / (s − λᵢ) of the same structure-only linearisation
+    (:func:`~trambogie.bogie.reduce.structure_linearisation`: the inner leading contact's
+    velocity dependence frozen) from this decomposition and fits it; here the decomposition's
+    pole pairs are ranked and their near-degenerate members combined by the same
+    :func:`trambogie.reduction.rank_modes` (``degenerate_hz``, modal masses from the
+    residues), and the 2-DOF chain is built by the same :func:`chain_from_modes`.  The two
+    differ only by the fit's error, which ``trambogie reduce`` reports; it is checked once on
+    the calibrated model (``trambogie reduce curve_entry_r25_4ms``: modes within 0.5 %,
+    tests/test_bogie_calibrate.py).  Cost: one settle (~1 s CPU, fast preset) and one
+    eigen-decomposition (~1 s) instead of the fit's tens of seconds.
+    """
+    point = bogie_reduce.operating_point(model)
+    lin, K_s, D_s = bogie_reduce.structure_linearisation(model)
+    with _one_thread():
+        structure = SecondOrderSystem(lin.M, D_s, K_s, lin.row_rim, lin.row_rim)
+        dec = decompose(structure, outputs={"hub": lin.row_hub})
+        H = dec.receptance(band_grid(*band_hz, 601))
+        (g1, g2), groups = rank_modes(list(dec.pairs), band_hz, float(np.max(np.abs(H))),
+                                      DEGENERATE_HZ, source="exact decomposition")
+        chain = chain_from_modes(g1.mode, g2.mode, Omega=point.Omega)
     targets = {}
-    for i, m in enumerate(modes, start=1):
-        targets[f"f{i}"] = m.frequency_hz
-        targets[f"m{i}"] = m.mass
-        targets[f"zeta{i}"] = m.damping_ratio
-    members = [[p.frequency_hz for p in g.members] for g in red.exact]
-    return Evaluation(targets=targets, chain=red.chain.chain.as_dict(),
-                      hub_rim_ratio=tuple(red.hub_rim_ratio),  # type: ignore[arg-type]
-                      modes=curve_modes(model) if with_modes else [],
-                      mode1_members=members[0], mode2_members=members[1],
-                      creep_damping=red.point.creep_damping,
-                      wheel_load=model.params.static_wheel_load,
-                      extra={"exact_modes_in_band": [
-                          {"frequency_hz": g.mode.frequency_hz, "mass": g.mode.mass,
-                           "damping_ratio": g.mode.damping_ratio, "members": len(g.members)}
-                          for g in red.exact_groups]})
+    for i, g in enumerate((g1, g2), start=1):
+        targets[f"f{i}"] = g.mode.frequency_hz
+        targets[f"m{i}"] = g.mode.mass
+        targets[f"zeta{i}"] = g.mode.damping_ratio
+    return Evaluation(
+        targets=targets, chain=chain.chain.as_dict(),
+        hub_rim_ratio=tuple(dec.transfer_ratio("hub", g.members) for g in (g1, g2)),  # type: ignore[arg-type]
+        modes=curve_modes(model, lin=lin) if with_modes else [],
+        mode1_members=[p.frequency_hz for p in g1.members],
+        mode2_members=[p.frequency_hz for p in g2.members],
+        creep_damping=point.creep_damping, wheel_load=model.params.static_wheel_load,
+        extra={"groups_in_band": [
+            {"frequency_hz": g.mode.frequency_hz, "mass": g.mode.mass,
+             "damping_ratio": g.mode.damping_ratio, "members": len(g.members)}
+            for g in groups]})
 
 
 def evaluate(scenario: str, overrides: list[str] | tuple[str, ...] = (),
-             settle: float = bogie_reduce.SETTLE_S, with_modes: bool = True) -> Evaluation:
-    """Load ``scenario`` with ``overrides``, settle in the curve and evaluate."""
+             settle: float = bogie_reduce.SETTLE_S, with_modes: bool = False) -> Evaluation:
+    """Load ``scenario`` with ``overrides``, settle ``settle`` s in the curve (the fast
+    preset unless the scenario says otherwise) and :func:`exact_reduction`."""
     from trambogie.scenario import load_scenario
     from trambogie.scenario.runner import settled_in_curve
     sc = load_scenario(scenario, list(overrides))
-    # One BLAS thread: the reduction's rational fit (a few hundred small least-squares
-    # solves) takes 8.5 s of CPU on OpenBLAS's two threads and 0.3 s on one (measured).
     with _one_thread():
-        return evaluate_model(settled_in_curve(sc, settle), with_modes)
+        model = settled_in_curve(sc, settle)
+    return exact_reduction(model, with_modes=with_modes)
 
 
 def relative_errors(achieved: Mapping[str, float], targets: Mapping[str, float]) -> dict:
@@ -335,55 +365,37 @@ KNOBS = (
 KNOB_NAMES = tuple(k.name for k in KNOBS)
 
 
-def other_growth(ev: Evaluation) -> float:
-    """Largest growth rate [1/s] with creep of the 20-200 Hz modes other than mode 1's."""
-    others = ev.unstable(margin=math.inf)
-    return max((m.growth_rate for m in others), default=-math.inf)
-
-
 @dataclass(frozen=True)
 class PointEvaluator:
-    """The calibration's model as a picklable callable (for a process pool):
-    knob values -> {target name: value, "stability": ...} (see :func:`calibrate_bogie`)."""
+    """The calibration's model as a picklable callable (for a process pool): knob values ->
+    the six targets of :func:`exact_reduction`.  Only the two structural modes enter:
+    growth rates, self-excitation and amplitudes are what the calibrated model predicts,
+    never what it is fitted to (issue 10 §2)."""
 
     scenario: str
     base: object
-    stability_margin: float
-    stability_scale: float
 
     def __call__(self, values: Mapping[str, float]) -> dict[str, float]:
-        ev = evaluate(self.scenario, overrides(values, self.base))
-        out = dict(ev.targets)
-        excess = max(0.0, other_growth(ev) + self.stability_margin)
-        out["stability"] = math.exp(min(excess / self.stability_scale, 500.0))
-        return out
+        return dict(evaluate(self.scenario, overrides(values, self.base)).targets)
 
 
 # ---- the calibration -------------------------------------------------------------------
 
 REGULARISATION = 0.02   # weight of ln(p / prior) against the targets' log errors
-STABILITY_MARGIN = 0.5  # 1/s: other modes must decay at least this fast with creep
-STABILITY_SCALE = 0.25  # 1/s: growth excess per unit of the stability residual
 TARGET_SOURCE = ("Table 1 of Zehetbauer, Edelmann & Ploechl (VSD 2023) reduced by "
                  "trambogie.reduction (minimal_structure_modes of minimal_baseline)")
 UNITS = {"f": "Hz", "m": "kg", "zeta": "-"}
 
 
-def targets(with_stability: bool = True):
-    """The six :class:`~trambogie.calibration.Target` values (and the stability term)."""
+def targets():
+    """The six :class:`~trambogie.calibration.Target` values (Table 1's two modes)."""
     from trambogie.calibration import Target
-    out = [Target(k, v, UNITS[k.rstrip("12")], TARGET_SOURCE)
-           for k, v in table1_targets().items()]
-    if with_stability:
-        # exp(excess / scale) = 1 when every other mode decays faster than the margin: a
-        # one-sided penalty, zero inside the feasible region (growth rates are never aimed
-        # at: the self-excited mode 1 is excluded, the others only kept stable)
-        out.append(Target("stability", 1.0, "-", "all 20-200 Hz modes but mode 1 decay"))
-    return out
+    return [Target(k, v, UNITS[k.rstrip("12")], TARGET_SOURCE)
+            for k, v in table1_targets().items()]
 
 
 def process_map(workers: int):
-    """A ``map`` over ``workers`` forked processes (None: the builtin map) and its pool."""
+    """A ``map`` over ``workers`` forked processes (1: the builtin map) and its pool."""
     if workers <= 1:
         return map, None
     import multiprocessing
@@ -393,19 +405,23 @@ def process_map(workers: int):
 
 
 def calibrate_bogie(scenario: str = BASE_SCENARIO, workers: int = 2, max_evaluations: int = 400,
-                    regularisation: float = REGULARISATION, initial: Mapping[str, float] | None = None,
-                    knobs=KNOBS, on_evaluation=None, with_stability: bool = True):
-    """Fit :data:`KNOBS` so that the reduction reproduces Table 1's two modes.
+                    regularisation: float = REGULARISATION,
+                    initial: Mapping[str, float] | None = None, knobs=KNOBS,
+                    on_evaluation=None):
+    """Fit :data:`KNOBS` so that the reduction of ``scenario``'s bogie reproduces Table 1's
+    two modes (:func:`targets`), by :func:`trambogie.calibration.calibrate`: squared log
+    errors of the six targets plus ``regularisation`` × the log distance from the priors;
+    the Jacobian's forward differences run on ``workers`` processes (each evaluation settles
+    its own model: the curve state depends on the parameters).
 
     Returns the :class:`~trambogie.calibration.CalibrationResult`.
     """
     from trambogie.calibration import calibrate
     from trambogie.scenario import load_scenario
     base = load_scenario(scenario).model
-    model = PointEvaluator(scenario, base, STABILITY_MARGIN, STABILITY_SCALE)
     mapper, pool = process_map(workers)
     try:
-        return calibrate(model, [k.free() for k in knobs], targets(with_stability),
+        return calibrate(PointEvaluator(scenario, base), [k.free() for k in knobs], targets(),
                          regularisation=regularisation, max_evaluations=max_evaluations,
                          initial=initial, map_fn=mapper, on_evaluation=on_evaluation,
                          diff_step=2e-2, tolerance=1e-4)
@@ -414,43 +430,49 @@ def calibrate_bogie(scenario: str = BASE_SCENARIO, workers: int = 2, max_evaluat
             pool.shutdown()
 
 
-# ---- pre-fit to Table 1's receptance (a start inside the basin of the two modes) ---------
-
-PREFIT_BAND_HZ = (25.0, 160.0)
-PREFIT_POINTS = 55
-
-
-def table1_receptance(omega: np.ndarray) -> np.ndarray:
-    """Structure-only lateral receptance [m/N] of Table 1's minimal model at the rim."""
-    from trambogie.minimal.linear import linearise
-    from trambogie.minimal.params import load_minimal
-    from trambogie.reduction import SecondOrderSystem
-    ls = linearise(load_minimal())
-    rim = np.array([0.0, 1.0])
-    return SecondOrderSystem(ls.M, ls.D0, ls.C, rim, rim).receptance(omega)
+def objective(achieved: Mapping[str, float], goal: Mapping[str, float]) -> float:
+    """Σ ln²(y / y*) over the six targets (the calibration's target part)."""
+    return float(sum(math.log(achieved[k] / goal[k]) ** 2 for k in goal))
 
 
-def structure_receptance(model, omega: np.ndarray) -> np.ndarray:
-    """The detailed model's structure-only receptance at the inner leading rim contact."""
-    from trambogie.reduction import SecondOrderSystem
-    lin, K, D = bogie_reduce.structure_linearisation(model)
-    return SecondOrderSystem(lin.M, D, K, lin.row_rim, lin.row_rim).receptance(omega)
+def start_points(n: int, knobs=KNOBS, seed: int = 0) -> list[dict[str, float]]:
+    """``n`` scrambled-Sobol points in log space within the knobs' bounds (a multi-start:
+    the identified modes change identity across the parameter space - a soft leg moves
+    mode 1 from the axlebridge on its primaries to the hub on its leg - so a local
+    least-squares start at the priors can sit in the wrong basin)."""
+    from scipy.stats import qmc
+    lo = np.log([k.lower for k in knobs])
+    hi = np.log([k.upper for k in knobs])
+    u = qmc.Sobol(len(knobs), scramble=True, seed=seed).random(n)
+    return [{k.name: float(math.exp(v)) for k, v in zip(knobs, lo + (hi - lo) * row, strict=True)}
+            for row in u]
 
 
 @dataclass(frozen=True)
-class ReceptanceMisfit:
-    """Knob values -> complex log ratio of the detailed to Table 1's receptance over
-    ``PREFIT_BAND_HZ`` (real: log magnitude, imaginary: phase), as a real vector."""
+class _Scored:
+    evaluator: PointEvaluator
+    goal: dict
 
-    scenario: str
-    base: object
+    def __call__(self, values: Mapping[str, float]) -> float:
+        try:
+            return objective(self.evaluator(values), self.goal)
+        except Exception:  # noqa: BLE001 - a start point the reduction cannot read scores worst
+            return math.inf
 
-    def __call__(self, values: Mapping[str, float]) -> np.ndarray:
-        from trambogie.scenario import load_scenario
-        from trambogie.scenario.runner import settled_in_curve
-        omega = 2 * math.pi * np.geomspace(*PREFIT_BAND_HZ, PREFIT_POINTS)
-        sc = load_scenario(self.scenario, overrides(values, self.base))
-        with _one_thread():
-            H = structure_receptance(settled_in_curve(sc, bogie_reduce.SETTLE_S), omega)
-        r = np.log(H / table1_receptance(omega))
-        return np.concatenate([r.real, np.angle(H / table1_receptance(omega))])
+
+def best_start(scenario: str = BASE_SCENARIO, n: int = 32, workers: int = 2, seed: int = 0,
+               knobs=KNOBS) -> tuple[dict[str, float], float, list[float]]:
+    """The best of the priors and :func:`start_points` by :func:`objective`:
+    (values, its objective, every point's objective)."""
+    from trambogie.scenario import load_scenario
+    base = load_scenario(scenario).model
+    points = [{k.name: k.prior for k in knobs}] + start_points(n, knobs, seed)
+    score = _Scored(PointEvaluator(scenario, base), table1_targets())
+    mapper, pool = process_map(workers)
+    try:
+        scores = list(mapper(score, points))
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    i = int(np.argmin(scores))
+    return points[i], scores[i], scores
