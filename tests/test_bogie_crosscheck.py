@@ -21,7 +21,7 @@ def curve_modes():
     # the reference solver preset (h = 1e-4 s, geometrically exact 8-element axles): the
     # figures below are those of the verified model; the contact-point pick of the "rim"
     # mode among the near-degenerate leading/trailing pairs depends on the settled state
-    sc = load_scenario("curve_entry_r25_4ms", ["accuracy=reference"])
+    sc = load_scenario("curve_entry_r25_4ms_generic", ["accuracy=reference"])
     model = settled_in_curve(sc, 0.5)
     return model, leading_inner_modes(model, with_budget=True)
 

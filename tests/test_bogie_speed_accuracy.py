@@ -36,7 +36,7 @@ from trambogie.params import SCENARIOS_DIR
 from trambogie.scenario import load_scenario
 from trambogie.scenario.runner import run_scenario
 
-HEADLINE = SCENARIOS_DIR / "curve_entry_r25_4ms.toml"
+HEADLINE = SCENARIOS_DIR / "curve_entry_r25_4ms_generic.toml"  # pins the generic bogie
 SELF_EXCITED = SCENARIOS_DIR / "curve_entry_r25_4ms_table1_modal.toml"
 # Issue 11's tolerances of the fast preset against the reference.
 FREQUENCY_REL = 0.005

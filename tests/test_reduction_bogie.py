@@ -13,7 +13,7 @@ import pytest
 
 from trambogie.cli import main
 
-GENERIC = "curve_entry_r25_4ms"
+GENERIC = "curve_entry_r25_4ms_generic"
 
 
 @pytest.fixture(scope="module")

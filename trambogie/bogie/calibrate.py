@@ -476,3 +476,207 @@ def best_start(scenario: str = BASE_SCENARIO, n: int = 32, workers: int = 2, see
             pool.shutdown()
     i = int(np.argmin(scores))
     return points[i], scores[i], scores
+
+
+# ---- the calibrated model file ---------------------------------------------------------
+
+# which knobs set which model key (for the comments of the written file)
+KEY_KNOBS = {
+    "axle_drop": ("axle_drop",), "leg_inset": ("leg_inset",),
+    "leg_bending_stiffness": ("leg_EI",), "leg_mass_per_length": ("leg_mass_per_length",),
+    "crossbeam_bending_stiffness": ("crossbeam_EI",),
+    "crossbeam_mass_per_length": ("crossbeam_mass_per_length",),
+    "hub_mass": ("hub_mass",), "hub_inertia": ("hub_inertia",), "rim_mass": ("rim_mass",),
+    "rim_inertia": ("rim_inertia",),
+    "resilient_stiffness": ("layer_radial", "layer_axial", "layer_tilt"),
+    "resilient_damping": ("layer_damping_time",),
+    "primary_stiffness": ("primary_lateral",), "primary_damping": ("primary_damping_time",),
+}
+DERIVED_NOTES = {
+    "hub_inertia": "[radial, spin]: spin keeps the generic ratio spin/radial",
+    "rim_inertia": "[radial, spin]: spin keeps the generic ratio spin/radial",
+    "resilient_stiffness": "[radial x, radial z, axial, camber, tilt, torsion]: torsion generic",
+    "resilient_damping": "D = layer_damping_time x resilient_stiffness (one loss factor)",
+    "primary_stiffness": "only the lateral (2nd) value calibrated, the others generic",
+    "primary_damping": "lateral (2nd) = primary_damping_time x primary_lateral; others generic",
+    "carbody_mass": "not free: set so that the static wheel load stays the generic bogie's "
+                    "(the unsprung masses changed; the contact's operating point is fixed)",
+}
+
+
+def _knob_comment(knob: Knob, value: float) -> list[str]:
+    return [f"# {knob.name} = {value:.6g} {knob.unit}  (prior {knob.prior:.4g}, bounds "
+            f"[{knob.lower:.4g}, {knob.upper:.4g}]): {knob.reason}"]
+
+
+def render_model(result, base, ev: Evaluation | None = None, knobs=KNOBS,
+                 base_file: str = "tram_bogie_generic.toml", command: str = "") -> str:
+    """The calibrated bogie as a model file: every key of ``base`` (BogieParams), the
+    calibrated ones with their knobs' values, bounds and reasons as comments, a header with
+    what was fitted, the achieved targets and the identifiability (``result``: the
+    :class:`~trambogie.calibration.CalibrationResult`)."""
+    import textwrap
+    from dataclasses import replace
+
+    from trambogie.scenario.config import dump_toml, tables_of
+    values = model_values(result.parameters, base)
+    params = replace(base, **{k: tuple(v) if isinstance(v, list) else v
+                              for k, v in values.items()})
+    by_name = {k.name: k for k in knobs}
+    goal = table1_targets()
+    head = [
+        "# The detailed tram bogie calibrated to the two lateral modes behind Table 1 of",
+        "# Zehetbauer, Edelmann & Ploechl (VSD 2023) - issue 10 section 2.  Written by",
+        f"# `{command or 'trambogie calibrate'}` (trambogie/bogie/calibrate.py).",
+        "#",
+        "# Fitted to: Table 1's two structural modes at the inner leading rim's contact as the",
+        "# reduction sees them (trambogie.reduction.minimal_structure_modes of",
+        "# minimal_baseline.toml): frequency, receptance modal mass, damping ratio of each.",
+        "# Model side: settled 0.5 s into the R = 25 m curve (fast preset), inner leading",
+        "# contact's velocity dependence frozen, exact modal decomposition of the structure-only",
+        "# linearisation, near-degenerate pairs combined (trambogie/bogie/calibrate.py,",
+        "# exact_reduction); objective: squared log errors of the six + "
+        f"{REGULARISATION} x squared log",
+        f"# distance from the priors ({base_file}).  Growth rates, self-excitation and",
+        "# amplitudes were NOT fitted: they are what this model predicts.",
+        "#",
+        "# target       Table 1      achieved   error",
+    ]
+    for k, v in goal.items():
+        a = result.achieved.get(k, math.nan)
+        head.append(f"#   {k:<8} {v:12.5g} {a:12.5g} {a / v - 1:+8.2%}")
+    head += ["#", f"# Jacobian d ln(target) / d ln(parameter): rank {result.rank} of "
+             f"{len(result.parameter_names)} parameters (singular values "
+             + ", ".join(f"{s:.3g}" for s in result.singular_values) + ")."]
+    for d in result.unidentified:
+        top = ", ".join(f"{n} {c:+.2f}" for n, c in list(d.items())[:4])
+        head.append(f"#   not fixed by the targets (held by the prior): {top}")
+    if result.at_bound:
+        head.append("# at a bound: " + ", ".join(f"{k} ({v})" for k, v in result.at_bound.items()))
+    if ev is not None:
+        head.append("# reduced 2-DOF chain (exact decomposition): " + ", ".join(
+            f"{k} {v:.4g}" for k, v in ev.chain.items()))
+    head.append("# Fixed (generic): geometry, car body inertia, frame, secondary, primary "
+                "offset, wheel profile; contact and friction are the scenario's.")
+    lines = [*head, ""]
+    for line in dump_toml(tables_of(params)).splitlines():
+        key = line.split("=")[0].strip() if "=" in line else ""
+        for name in KEY_KNOBS.get(key, ()):
+            lines += _knob_comment(by_name[name], result.parameters[name]) if name in by_name else []
+        if key in DERIVED_NOTES:
+            lines.append(f"# ({DERIVED_NOTES[key]})")
+        lines.append(line)
+    wrapped = []
+    for line in lines:
+        if line.startswith("#") and len(line) > 100:
+            wrapped += textwrap.wrap(line, 100, subsequent_indent="#     ")
+        else:
+            wrapped.append(line)
+    return "\n".join(wrapped) + "\n"
+
+
+# ---- the paper's c_A variants (issue 10 §3) ---------------------------------------------
+
+CA_TOLERANCE = 0.01     # relative error of the reached c_A ratio
+CA_MAX_SCALE = 100.0    # section scale beyond which c_A is taken as unreachable
+CA_ITERATIONS = 8
+
+
+@dataclass(frozen=True)
+class CAScaleSolution:
+    """The section scale s (``axle_stiffness_scale``: every EI of the axlebridge, masses
+    unchanged) at which the reduced c_A is ``target`` × the baseline's.
+
+    baseline, reached : the reduced 2-DOF chains at s = 1 and at the solution; ratio : the
+    reached c_A / baseline c_A; history : the (s, ratio) pairs evaluated.
+    """
+
+    target: float
+    scale: float
+    ratio: float
+    baseline: dict[str, float]
+    reached: dict[str, float]
+    history: tuple[tuple[float, float], ...]
+
+    def as_dict(self) -> dict:
+        return {"cA_scale": self.target, "axle_stiffness_scale": self.scale,
+                "cA_ratio_reached": self.ratio,
+                "baseline_chain": {k: float(v) for k, v in self.baseline.items()},
+                "reached_chain": {k: float(v) for k, v in self.reached.items()},
+                "history": [list(h) for h in self.history]}
+
+
+def solve_cA_scale(scenario, target: float, settle: float = bogie_reduce.SETTLE_S
+                   ) -> CAScaleSolution:
+    """Solve ln c_A(s) = ln(target c_A(1)) for the section scale s by the secant method in
+    ln s (c_A from :func:`exact_reduction` of the scenario settled in the curve; start
+    s = target, exact when the sections are the only compliance behind c_A).
+
+    ``scenario``: a loaded :class:`~trambogie.scenario.Scenario` (its ``cA_scale`` and
+    ``axle_stiffness_scale`` are replaced).  Raises :class:`ReductionError` if c_A does not
+    reach the target with s within [1/``CA_MAX_SCALE``, ``CA_MAX_SCALE``]: the sections are
+    then not the dominant compliance behind c_A.
+    """
+    from dataclasses import replace
+
+    from trambogie.reduction import ReductionError
+    from trambogie.scenario.runner import settled_in_curve
+    if not (math.isfinite(target) and target > 0):
+        raise ReductionError(f"cA_scale = {target!r}: must be a positive number")
+
+    def chain(s: float) -> dict[str, float]:
+        model = replace(scenario.model, cA_scale=1.0, axle_stiffness_scale=s)
+        with _one_thread():
+            m = settled_in_curve(replace(scenario, model=model), settle)
+        return exact_reduction(m).chain
+
+    base = chain(1.0)
+    if target == 1.0:
+        return CAScaleSolution(1.0, 1.0, 1.0, base, base, ((1.0, 1.0),))
+    history = [(0.0, 0.0)]  # (ln s, ln ratio)
+    x, reached = math.log(target), None
+    for _ in range(CA_ITERATIONS):
+        if abs(x) > math.log(CA_MAX_SCALE):
+            break
+        reached = chain(math.exp(x))
+        history.append((x, math.log(reached["cA"] / base["cA"])))
+        err = history[-1][1] - math.log(target)
+        if abs(err) < CA_TOLERANCE:
+            return CAScaleSolution(target, math.exp(x), math.exp(history[-1][1]), base, reached,
+                                   tuple((math.exp(a), math.exp(b)) for a, b in history))
+        (x0, y0), (x1, y1) = history[-2], history[-1]
+        slope = (y1 - y0) / (x1 - x0) if x1 != x0 else 1.0
+        if slope <= 0.05:  # c_A no longer follows the sections
+            break
+        x = x1 - err / slope
+    tried = ", ".join(f"s {math.exp(a):.3g} -> x{math.exp(b):.3g}" for a, b in history)
+    raise ReductionError(
+        f"cA_scale = {target:g}: the axlebridge's section scale cannot bring the reduced c_A "
+        f"to {target:g} x the baseline's ({tried}); its sections are not the dominant "
+        "compliance behind c_A")
+
+
+_SOLVED: dict[tuple, tuple] = {}
+
+
+def resolve_cA_scale(scenario):
+    """The scenario with ``cA_scale`` turned into the ``axle_stiffness_scale`` that realises
+    it (:func:`solve_cA_scale`, cached per scenario file and overrides); reports the scale
+    and the reached chain on stderr.  Scenarios with ``cA_scale`` = 1 are returned as is."""
+    import sys
+    from dataclasses import replace
+    S = scenario.model.cA_scale
+    if S == 1.0:
+        return scenario
+    key = (str(scenario.path), tuple(scenario.overrides))
+    if key not in _SOLVED:
+        print(f"cA_scale = {S:g}: solving for the axlebridge section scale (a few settled "
+              "linearisations) ...", file=sys.stderr, flush=True)
+        sol = solve_cA_scale(scenario, S)
+        r = sol.reached
+        print(f"cA_scale = {S:g}: axle_stiffness_scale = {sol.scale:.4g} gives c_A x"
+              f"{sol.ratio:.3f} (mA {r['mA']:.4g} kg, mR {r['mR']:.4g} kg, cA {r['cA']:.4g} N/m, "
+              f"cR {r['cR']:.4g} N/m)", file=sys.stderr, flush=True)
+        _SOLVED[key] = (sol.scale, sol)
+    return replace(scenario, model=replace(scenario.model, cA_scale=1.0,
+                                           axle_stiffness_scale=_SOLVED[key][0]))

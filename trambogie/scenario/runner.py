@@ -136,7 +136,9 @@ CURVE_LEAD = 0.05  # m before the curve where the leading axle starts for the cu
 
 def build_model(scenario: Scenario, initial_track_s: float | None = None):
     """The :class:`BogieModel` of a scenario (track, speed, contact and solver settings),
-    its bogie centre at ``initial_track_s`` [m] (default: the scenario's start)."""
+    its bogie centre at ``initial_track_s`` [m] (default: the scenario's start).  A model
+    ``cA_scale`` is first solved for its axlebridge section scale (issue 10 §3)."""
+    scenario = bogie_module("calibrate").resolve_cA_scale(scenario)
     s = scenario.settings
     model_module = bogie_module("model")
     solver = bogie_module("solver").SolverSettings.from_scenario(s)
