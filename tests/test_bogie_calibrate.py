@@ -24,15 +24,16 @@ HEADLINE = "curve_entry_r25_4ms"
 
 
 def test_targets_are_table1s_two_modes():
-    # 2-DOF chain of Table 1 (structure only, Omega included as the minimal model has it):
-    # the product and sum rules of the chain's eigenvalues and 1/m1 + 1/m2 = 1/mR hold
-    # whatever the numbers; tolerance: the steady-state Omega terms (mA W^2 / cA ~ 3e-10).
+    # 2-DOF chain of Table 1 (structure only): the product and sum rules of the chain's
+    # eigenvalues and 1/m1 + 1/m2 = 1/mR hold exactly for the undamped chain whatever the
+    # numbers; the targets are the damped modes (poles and complex residues), which differ
+    # from the undamped ones by O(zeta^2) (zeta2^2 = 5e-3): tolerance 5e-3.
     p = load_minimal()
     t = cal.table1_targets()
     w1, w2 = (2 * math.pi * t[k] for k in ("f1", "f2"))
-    assert 1 / t["m1"] + 1 / t["m2"] == pytest.approx(1 / p.mR, rel=1e-6)
-    assert (w1 * w2) ** 2 == pytest.approx(p.cA * p.cR / (p.mA * p.mR), rel=1e-4)
-    assert w1**2 + w2**2 == pytest.approx((p.cA + p.cR) / p.mA + p.cR / p.mR, rel=1e-4)
+    assert 1 / t["m1"] + 1 / t["m2"] == pytest.approx(1 / p.mR, rel=5e-3)
+    assert (w1 * w2) ** 2 == pytest.approx(p.cA * p.cR / (p.mA * p.mR), rel=5e-3)
+    assert w1**2 + w2**2 == pytest.approx((p.cA + p.cR) / p.mA + p.cR / p.mR, rel=5e-3)
     assert 0 < t["zeta1"] < t["zeta2"] < 0.2
 
 
@@ -85,7 +86,7 @@ def test_cA_scale_reaches_its_ratio_and_grows_with_the_section():
 
 def test_cA_scale_bad_value_is_one_line_error():
     from trambogie.bogie.params import load_bogie
-    from trambogie.errors import ParameterError
+    from trambogie.params import ParameterError
     with pytest.raises(ParameterError, match="cA_scale"):
         load_bogie(overrides=["cA_scale=-1"])
     with pytest.raises(ParameterError, match="not both"):

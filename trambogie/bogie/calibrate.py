@@ -478,6 +478,62 @@ def best_start(scenario: str = BASE_SCENARIO, n: int = 32, workers: int = 2, see
     return points[i], scores[i], scores
 
 
+@dataclass(frozen=True)
+class Sensitivity:
+    """Central-difference sensitivities S_ij = ∂ ln y_i / ∂ ln p_j at a point (targets ×
+    knobs) and where they cannot be trusted: ``jumps`` lists the knobs whose forward and
+    backward differences disagree by more than a factor 2 on some target (the identified
+    modes change identity within ±``step``: the objective is not smooth there)."""
+
+    S: np.ndarray
+    names: tuple[str, ...]
+    targets: tuple[str, ...]
+    step: float
+    jumps: dict[str, list[str]]
+
+    def identifiability(self, rank_tolerance: float = 1e-2):
+        """(singular values, rank, unidentified directions) of the smooth columns
+        (:func:`trambogie.calibration.identifiability`)."""
+        from trambogie.calibration import identifiability
+        keep = [j for j, n in enumerate(self.names) if n not in self.jumps]
+        return identifiability(self.S[:, keep], [self.names[j] for j in keep], rank_tolerance)
+
+
+def sensitivities(scenario: str, values: Mapping[str, float], step: float = 5e-3,
+                  workers: int = 2, knobs=KNOBS) -> Sensitivity:
+    """:class:`Sensitivity` of the six targets to the knobs at ``values`` (2 n + 1
+    evaluations, steps ±``step`` in ln p).  Replaces the optimiser's last forward-difference
+    Jacobian in the identifiability report: that one used the optimiser's larger step
+    (2 %), which can straddle a change of mode identity."""
+    from trambogie.scenario import load_scenario
+    base = load_scenario(scenario).model
+    names = tuple(k.name for k in knobs)
+    points = [dict(values)]
+    for n in names:
+        for sign in (1.0, -1.0):
+            points.append({**values, n: values[n] * math.exp(sign * step)})
+    mapper, pool = process_map(workers)
+    try:
+        outs = list(mapper(PointEvaluator(scenario, base), points))
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    tnames = tuple(TARGET_NAMES)
+    y0 = np.log([outs[0][t] for t in tnames])
+    S = np.zeros((len(tnames), len(names)))
+    jumps: dict[str, list[str]] = {}
+    for j, n in enumerate(names):
+        yp = np.log([outs[1 + 2 * j][t] for t in tnames])
+        ym = np.log([outs[2 + 2 * j][t] for t in tnames])
+        S[:, j] = (yp - ym) / (2 * step)
+        fwd, bwd = (yp - y0) / step, (y0 - ym) / step
+        bad = [t for t, a, b in zip(tnames, fwd, bwd, strict=True)
+               if abs(a - b) > 0.5 * max(abs(a), abs(b)) and max(abs(a), abs(b)) > 0.05]
+        if bad:
+            jumps[n] = bad
+    return Sensitivity(S, names, tnames, step, jumps)
+
+
 # ---- the calibrated model file ---------------------------------------------------------
 
 # which knobs set which model key (for the comments of the written file)
@@ -510,7 +566,8 @@ def _knob_comment(knob: Knob, value: float) -> list[str]:
 
 
 def render_model(result, base, ev: Evaluation | None = None, knobs=KNOBS,
-                 base_file: str = "tram_bogie_generic.toml", command: str = "") -> str:
+                 base_file: str = "tram_bogie_generic.toml", command: str = "",
+                 sens: Sensitivity | None = None) -> str:
     """The calibrated bogie as a model file: every key of ``base`` (BogieParams), the
     calibrated ones with their knobs' values, bounds and reasons as comments, a header with
     what was fitted, the achieved targets and the identifiability (``result``: the
@@ -545,10 +602,18 @@ def render_model(result, base, ev: Evaluation | None = None, knobs=KNOBS,
     for k, v in goal.items():
         a = result.achieved.get(k, math.nan)
         head.append(f"#   {k:<8} {v:12.5g} {a:12.5g} {a / v - 1:+8.2%}")
-    head += ["#", f"# Jacobian d ln(target) / d ln(parameter): rank {result.rank} of "
-             f"{len(result.parameter_names)} parameters (singular values "
-             + ", ".join(f"{s:.3g}" for s in result.singular_values) + ")."]
-    for d in result.unidentified:
+    svals, rank, unidentified = ((result.singular_values, result.rank, result.unidentified)
+                                 if sens is None else sens.identifiability())
+    how = ("the optimiser's last forward differences" if sens is None else
+           f"central differences, step {sens.step:g} in ln p")
+    head += ["#", f"# Sensitivities d ln(target) / d ln(parameter) ({how}): rank {rank} of "
+             f"{len(svals) if sens is None else len(sens.names) - len(sens.jumps)} smooth "
+             "parameters (singular values " + ", ".join(f"{s:.3g}" for s in svals) + ")."]
+    if sens is not None and sens.jumps:
+        head.append("# Not smooth here (a mode changes identity within the step; left out of "
+                    "the rank): " + "; ".join(f"{k} ({', '.join(v)})"
+                                              for k, v in sens.jumps.items()))
+    for d in unidentified:
         top = ", ".join(f"{n} {c:+.2f}" for n, c in list(d.items())[:4])
         head.append(f"#   not fixed by the targets (held by the prior): {top}")
     if result.at_bound:

@@ -74,11 +74,18 @@ def compute(args, progress=None) -> dict:
                               max_evaluations=args.max_evaluations, initial=initial,
                               on_evaluation=_reporter(progress))
     ev = cal.evaluate(args.scenario, cal.overrides(res.parameters, base), with_modes=True)
+    sens = cal.sensitivities(args.scenario, res.parameters, workers=args.workers)
     out = Path(args.out) if args.out else DEFAULT_OUT
     out.parent.mkdir(parents=True, exist_ok=True)
     command = "trambogie calibrate " + " ".join(sys.argv[2:]) if len(sys.argv) > 2 else ""
-    out.write_text(cal.render_model(res, base, ev, command=command), encoding="utf-8")
+    out.write_text(cal.render_model(res, base, ev, command=command, sens=sens),
+                   encoding="utf-8")
+    svals, rank, unidentified = sens.identifiability()
     result = {"scenario": args.scenario, "model_file": str(out), **res.as_dict(),
+              "singular_values": [float(x) for x in svals], "rank": rank,
+              "unidentified": unidentified, "not_smooth": sens.jumps,
+              "sensitivities": {t: dict(zip(sens.names, map(float, row), strict=True))
+                                for t, row in zip(sens.targets, sens.S, strict=True)},
               "targets": cal.table1_targets(),
               "parameter_table": parameters_table(res, [k.free() for k in cal.KNOBS]),
               "evaluation": ev.as_dict(),
