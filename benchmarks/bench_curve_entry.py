@@ -6,6 +6,7 @@ Usage::
     python benchmarks/bench_curve_entry.py            # shortened: entry at 0.2 s, 0.8 s simulated
     python benchmarks/bench_curve_entry.py --full     # the whole scenario file (8 s)
     python benchmarks/bench_curve_entry.py --only fast --set step_size=2.5e-4 --profile 25
+    python benchmarks/bench_curve_entry.py --only fast --baseline curve_entry_r25_4ms_generic
 
 For each accuracy preset (``[solver] accuracy``, :mod:`trambogie.bogie.solver`) the
 scenario is run through :func:`trambogie.scenario.runner.run_scenario` as ``trambogie run``
@@ -141,6 +142,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", choices=PRESETS, help="run one preset only")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="print the N most expensive Python functions of each run")
+    ap.add_argument("--baseline", metavar="SCENARIO", default=None,
+                    help="also run this scenario's fast preset (same shortening and --set) "
+                         "and print the real-time factors' ratio, measured in the same process "
+                         "(e.g. the calibrated portal bogie against the generic one)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
     args = ap.parse_args(argv)
     base = ([] if args.full else SHORT)
@@ -149,6 +154,12 @@ def main(argv: list[str] | None = None) -> int:
     for preset in PRESETS if args.only is None else (args.only,):
         results[preset] = run_once(args.scenario, base + [f"accuracy={preset}"] + args.overrides,
                                    args.profile)
+    if args.baseline:
+        results["baseline_fast"] = run_once(args.baseline, base + ["accuracy=fast"]
+                                            + args.overrides, args.profile)
+        if "fast" in results:  # the scenario again: load drifts on a shared machine
+            again = run_once(args.scenario, base + ["accuracy=fast"] + args.overrides)
+            results["fast_again"] = again
     if args.json:
         print(json.dumps({"calibration_cpu_s": cal, "runs": results}, indent=2))
     else:
@@ -157,7 +168,12 @@ def main(argv: list[str] | None = None) -> int:
               f"{' ' + ' '.join(args.overrides) if args.overrides else ''}")
         for r in results.values():
             _print(r)
-        if len(results) == 2:
+        if "baseline_fast" in results and "fast" in results:
+            b = results["baseline_fast"]["real_time_factor_cpu"]
+            ratios = [results[k]["real_time_factor_cpu"] / b for k in ("fast", "fast_again")]
+            print(f"fast real-time factor / baseline's ({args.baseline}): "
+                  + ", ".join(f"{x:.2f}" for x in ratios) + " (CPU; before and after it)")
+        if "reference" in results and "fast" in results:
             fast, ref = results["fast"], results["reference"]
             print(f"default (fast) / reference real-time factor: "
                   f"{fast['real_time_factor_cpu'] / ref['real_time_factor_cpu']:.2f} (CPU), "

@@ -193,8 +193,10 @@ LEG_UP_ANGLES = (0.5 * math.pi, 0.0, 0.5 * math.pi)
 # a leg under the wheel's lateral force carries the moment F z, linear along it, and four
 # elements put its tip compliance within 0.3 % of Timoshenko's closed form (two: 1.2 %;
 # tests/test_bogie_portal.py).  The floating frame's Timoshenko element is exact for end
-# loads: its legs are split only to distribute their mass.
-LEG_ELEMENTS = {"geometrically_exact": 4, "floating_frame": 2}
+# loads, so one element per leg and stub (half its mass lumped at each end): measured on the
+# calibrated bogie, two leg elements instead of one move its modes by < 0.01 % and cost 5 %
+# more CPU per simulated second (benchmarks/bench_curve_entry.py --baseline).
+LEG_ELEMENTS = {"geometrically_exact": 4, "floating_frame": 1}
 STUB_ELEMENTS = {"geometrically_exact": 2, "floating_frame": 1}
 
 
