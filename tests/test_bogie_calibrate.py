@@ -61,6 +61,32 @@ def test_shipped_calibrated_model_reduces_to_the_targets(calibrated):
         assert calibrated.chain[k] == pytest.approx(getattr(p, k), rel=0.10), k
 
 
+@pytest.mark.design
+def test_reduce_command_reproduces_table1_on_the_headline(tmp_path, capsys, calibrated):
+    """DESIGN test (issue 10's done-when): ``trambogie reduce curve_entry_r25_4ms --json``
+    (the rational fit, not the calibration's exact decomposition) gives the detailed model's
+    two modes within 5 % in frequency and m_A, m_R, c_A, c_R within 10 % of Table 1; and the
+    fit agrees with the calibration's cheap evaluation (the equivalence the calibration
+    relies on) within 1 % (measured 0.05 %)."""
+    import json
+
+    from trambogie.cli import main
+    capsys.readouterr()
+    assert main(["reduce", HEADLINE, "--json", "--out", str(tmp_path)]) == 0
+    r = json.loads(capsys.readouterr().out)
+    f = r["mode_frequencies_hz"]
+    for det, t1 in zip(f["detailed"], f["table1"], strict=True):
+        assert det == pytest.approx(t1, rel=0.05)
+    p = load_minimal()
+    for k in ("mA", "mR", "cA", "cR"):
+        assert r[k] == pytest.approx(getattr(p, k), rel=0.10), k
+    for i, k in enumerate(("f", "m", "zeta"), start=0):
+        table = ("mode_frequencies_hz", "modal_masses_kg", "damping_ratios")[i]
+        for j in (0, 1):
+            assert r[table]["detailed"][j] == pytest.approx(
+                calibrated.targets[f"{k}{j + 1}"], rel=0.01), (k, j)
+
+
 def test_no_other_mode_of_20_to_200_hz_grows_with_creep(calibrated):
     # every oscillatory mode of the full linearisation (all contacts' creep forces) in the
     # band; mode 1's members (the in-phase leading/trailing pair) are what self-excites

@@ -174,10 +174,13 @@ def exact_reduction(model, band_hz: tuple[float, float] = DEFAULT_BAND_HZ,
     pole pairs are ranked and their near-degenerate members combined by the same
     :func:`trambogie.reduction.rank_modes` (``degenerate_hz``, modal masses from the
     residues), and the 2-DOF chain is built by the same :func:`chain_from_modes`.  The two
-    differ only by the fit's error, which ``trambogie reduce`` reports; it is checked once on
-    the calibrated model (``trambogie reduce curve_entry_r25_4ms``: modes within 0.5 %,
-    tests/test_bogie_calibrate.py).  Cost: one settle (~1 s CPU, fast preset) and one
-    eigen-decomposition (~1 s) instead of the fit's tens of seconds.
+    differ only by the fit's error, which ``trambogie reduce`` reports; checked on the
+    calibrated model (``trambogie reduce curve_entry_r25_4ms --json``: frequencies, modal
+    masses and damping ratios of the fit within 0.05 % of these, measured;
+    tests/test_bogie_calibrate.py).  Each evaluation settles its own model (the curve state
+    depends on the parameters: the settled state is not reused).  Cost: one settle (~1-2 s
+    CPU, fast preset) and one eigen-decomposition (~1 s) instead of the fit's tens of
+    seconds.
     """
     point = bogie_reduce.operating_point(model)
     lin, K_s, D_s = bogie_reduce.structure_linearisation(model)
@@ -711,14 +714,19 @@ def solve_cA_scale(scenario, target: float, settle: float = bogie_reduce.SETTLE_
                                    tuple((math.exp(a), math.exp(b)) for a, b in history))
         (x0, y0), (x1, y1) = history[-2], history[-1]
         slope = (y1 - y0) / (x1 - x0) if x1 != x0 else 1.0
-        if slope <= 0.05:  # c_A no longer follows the sections
+        if slope <= 0.05 or slope > 3.0:  # c_A no longer follows the sections, or jumps
             break
         x = x1 - err / slope
     tried = ", ".join(f"s {math.exp(a):.3g} -> x{math.exp(b):.3g}" for a, b in history)
+    (x0, y0), (x1, y1) = history[-2], history[-1]
+    if x1 != x0 and (y1 - y0) / (x1 - x0) > 3.0 or (y1 - y0) * (x1 - x0) < 0:
+        why = ("the reduction's mode 1 changes identity on the way (c_A jumps): this structure "
+               "has no continuous mode 1 down to that c_A")
+    else:
+        why = "the sections are not the dominant compliance behind c_A"
     raise ReductionError(
         f"cA_scale = {target:g}: the axlebridge's section scale cannot bring the reduced c_A "
-        f"to {target:g} x the baseline's ({tried}); its sections are not the dominant "
-        "compliance behind c_A")
+        f"to {target:g} x the baseline's ({tried}); {why}")
 
 
 _SOLVED: dict[tuple, tuple] = {}
