@@ -6,6 +6,8 @@ One model (built once per module: ~2 s) serves all tests here.
 import numpy as np
 import pytest
 
+from trambogie.bogie import axlebridge
+
 from trambogie.bogie.contact_force import HertzTable
 from trambogie.bogie.model import BogieModel
 from trambogie.bogie.params import GRAVITY, ContactSettings, load_bogie
@@ -128,10 +130,13 @@ def test_portal_axlebridge_carries_the_weight_symmetrically():
     assert loads["leading_left"] == pytest.approx(loads["leading_right"], rel=1e-6)
     smp = model.sample()
     line = smp["axle.leading.centreline"]
-    # right hub, leg down, crossbeam, leg up, left hub: 2 + 8 + 2 elements -> 13 points
-    assert line.shape == (13, 3)
+    # right hub, leg down, crossbeam, leg up, left hub (no stub axles: leg_inset 0) with the
+    # reference preset's mesh: 4 + 12 + 4 elements (axlebridge.LEG_ELEMENTS, the uniform
+    # portal crossbeam) -> 21 points
+    legs = axlebridge.LEG_ELEMENTS["geometrically_exact"]
+    assert line.shape == (2 * legs + 13, 3)
     assert line[0, 2] == pytest.approx(line[-1, 2], abs=1e-9)
-    assert line[2, 2] == pytest.approx(line[0, 2] - 0.2, abs=2e-3)  # the drop (sag < 2 mm)
+    assert line[legs, 2] == pytest.approx(line[0, 2] - 0.2, abs=2e-3)  # the drop (sag < 2 mm)
 
 
 def test_run_refuses_more_turning_than_the_rotation_coordinates_allow():

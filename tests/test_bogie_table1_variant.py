@@ -31,6 +31,11 @@ def curve_modes():
     return [(lam, lin.contact_mode(lam, z)) for lam, z in lin.modes(20.0, 200.0)]
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "the variant's self-excitation relied on the axle damping that Exudyn's beam ignored "
+    "(axle_damping_time was never applied, issue 10); with D = t K applied (1.6e-4 s) its "
+    "in-phase mode decays (measured 45.99 Hz, -0.43 1/s). The Table 1 bogie is now the "
+    "calibrated headline (tests/test_bogie_calibrate.py); this variant is kept as explored"))
 def test_in_phase_axle_mode_is_self_excited_near_the_minimal_models_frequency(curve_modes):
     # The in-phase modes (hub moving with the rim, eta >= 0.5, the threshold of
     # trambogie.bogie.crosscheck) below 80 Hz: the leading and trailing axles' near-degenerate

@@ -313,9 +313,11 @@ def calibrate(evaluate: Evaluate, parameters: Sequence[FreeParameter],
     at_bound = {}
     for p in parameters:
         v = values[p.name]
-        if v <= p.lower * (1 + 10 * diff_step):
+        # within two difference steps (in ln p) of a bound: the bound, not the targets,
+        # holds the value (a fixed 20 % margin flagged values in the middle of narrow bounds)
+        if v <= p.lower * math.exp(2 * diff_step):
             at_bound[p.name] = "lower"
-        elif v >= p.upper * (1 - 10 * diff_step):
+        elif v >= p.upper * math.exp(-2 * diff_step):
             at_bound[p.name] = "upper"
     return CalibrationResult(
         parameters=values, achieved=achieved,
