@@ -272,9 +272,11 @@ def model_values(values: Mapping[str, float], base) -> dict[str, object]:
         "crossbeam_bending_stiffness": [v["crossbeam_EI"], v["crossbeam_EI"]],
         "crossbeam_mass_per_length": v["crossbeam_mass_per_length"],
         "hub_mass": v["hub_mass"],
-        "hub_inertia": _inertia(v["hub_mass"], v["hub_gyration_radius"], base.hub_inertia),
+        "hub_inertia": [v["hub_inertia"], v["hub_inertia"] * base.hub_inertia[1]
+                        / base.hub_inertia[0]],
         "rim_mass": v["rim_mass"],
-        "rim_inertia": _inertia(v["rim_mass"], v["rim_gyration_radius"], base.rim_inertia),
+        "rim_inertia": [v["rim_inertia"], v["rim_inertia"] * base.rim_inertia[1]
+                        / base.rim_inertia[0]],
     }
     stiff = _vector(base.resilient_stiffness, {0: v["layer_radial"], 1: v["layer_radial"],
                                                2: v["layer_axial"], 3: v["layer_tilt"],
@@ -286,12 +288,6 @@ def model_values(values: Mapping[str, float], base) -> dict[str, object]:
                                      {1: v["primary_damping_time"] * v["primary_lateral"]})
     out["carbody_mass"] = _carbody_mass(out, base)
     return out
-
-
-def _inertia(mass: float, gyration: float, generic) -> list[float]:
-    """[radial, spin] inertia [kg m²] of mass × gyration², spin in the generic ratio."""
-    radial = mass * gyration**2
-    return [radial, radial * generic[1] / generic[0]]
 
 
 def _carbody_mass(keys: Mapping[str, object], base) -> float:
@@ -340,18 +336,15 @@ KNOBS = (
     Knob("hub_mass", 150.0, 60.0, 180.0, "kg",
          "hub with its bearing: 60-90 kg without, up to 150-180 kg with a brake disc on the "
          "wheel (generic 150 kg)"),
-    Knob("hub_gyration_radius", 0.1155, 0.09, 0.17, "m",
-         "hub radius of gyration about a radial axis, inertia = hub_mass x this^2 (the spin "
-         "inertia keeps the generic ratio 1.5): a hub of 0.25-0.45 m outer diameter with its "
-         "bearing and boss; coupled to the mass so that the pair stays buildable (generic "
-         "sqrt(2/150) = 0.115 m)"),
+    Knob("hub_inertia", 2.0, 0.8, 5.0, "kg m^2",
+         "hub inertia about a radial axis (the spin inertia keeps the generic ratio 1.5): "
+         "0.8-5 kg m^2 for 60-180 kg at radii of gyration 0.12-0.17 m"),
     Knob("rim_mass", 110.0, 70.0, 160.0, "kg",
          "steel tyre of a 660-680 mm resilient wheel: 70-160 kg (thickness 50-75 mm new to "
          "worn; generic 110 kg)"),
-    Knob("rim_gyration_radius", 0.2236, 0.19, 0.235, "m",
-         "rim (tyre) radius of gyration about a radial axis, inertia = rim_mass x this^2 "
-         "(spin: generic ratio 1.9): a ring of mean radius r has r/sqrt(2); r = 0.27-0.33 m "
-         "inside a 0.34 m wheel (generic sqrt(5.5/110) = 0.224 m)"),
+    Knob("rim_inertia", 5.5, 3.0, 9.0, "kg m^2",
+         "rim inertia about a radial axis (spin inertia: generic ratio 1.9): thin ring "
+         "m r^2/2 with r = 0.28-0.33 m and 70-160 kg"),
     Knob("layer_radial", 2.0e8, 5.0e7, 3.0e8, "N/m",
          "resilient layer radial stiffness: 50-200 kN/mm for rubber-block wheels "
          "(Continental, wheel springs data sheet), to 300 kN/mm for compression-type "
@@ -552,15 +545,15 @@ KEY_KNOBS = {
     "leg_bending_stiffness": ("leg_EI",), "leg_mass_per_length": ("leg_mass_per_length",),
     "crossbeam_bending_stiffness": ("crossbeam_EI",),
     "crossbeam_mass_per_length": ("crossbeam_mass_per_length",),
-    "hub_mass": ("hub_mass",), "hub_inertia": ("hub_gyration_radius",),
-    "rim_mass": ("rim_mass",), "rim_inertia": ("rim_gyration_radius",),
+    "hub_mass": ("hub_mass",), "hub_inertia": ("hub_inertia",), "rim_mass": ("rim_mass",),
+    "rim_inertia": ("rim_inertia",),
     "resilient_stiffness": ("layer_radial", "layer_axial", "layer_tilt"),
     "resilient_damping": ("layer_damping_time",),
     "primary_stiffness": ("primary_lateral",), "primary_damping": ("primary_damping_time",),
 }
 DERIVED_NOTES = {
-    "hub_inertia": "[radial, spin] = hub_mass x gyration^2; spin in the generic ratio",
-    "rim_inertia": "[radial, spin] = rim_mass x gyration^2; spin in the generic ratio",
+    "hub_inertia": "[radial, spin]: spin keeps the generic ratio spin/radial",
+    "rim_inertia": "[radial, spin]: spin keeps the generic ratio spin/radial",
     "resilient_stiffness": "[radial x, radial z, axial, camber, tilt, torsion]: torsion generic",
     "resilient_damping": "D = layer_damping_time x resilient_stiffness (one loss factor)",
     "primary_stiffness": "only the lateral (2nd) value calibrated, the others generic",
