@@ -2,7 +2,8 @@
 
 Real table builds on coarse grids (well under a second each): the files must land in the
 kind's subfolder of the root the variable names, in ~/.cache/trambogie/<kind> when it is
-unset, and nowhere when it is empty; a second build must read the file back.
+unset, and nowhere when it is empty; a second build must read the file back.  The detailed
+bogie's tables are the contact library's: one cache, in the ``contact`` folder.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from trambogie import cache
 from trambogie.bogie import contact_force
 from trambogie.contact import wheel as wheel_module
 from trambogie.contact.profiles import grooved_rail, tram_wheel
+from trambogie.track import Track
 
 TINY = wheel_module.TableSpec(u_range=(-0.002, 0.002), u_step=2e-3, roll_range=(-0.002, 0.002),
                               roll_step=2e-3, yaw_range=(0.0, 0.0), yaw_step=0.01)
@@ -42,7 +44,12 @@ def _contact_table():
 
 
 def _bogie_table():
-    return contact_force._contact_table.__wrapped__(tram_wheel(), grooved_rail(), 0.34)
+    from trambogie.bogie.params import ContactSettings, load_bogie
+    wheel_module._TABLE_CACHE.clear()  # the in-memory cache would hide the disk's
+    track = Track(straight_length=5.0, radius=25.0, curve_length=10.0)
+    contact = contact_force.WheelContact("leading_left", "left", track, load_bogie(),
+                                         ContactSettings())
+    return contact.wheel.tables[0.0]
 
 
 def _files(root):
@@ -55,26 +62,28 @@ def test_default_root_is_home_cache(home):
     assert wheel_module.table_cache_dir() == cache.cache_dir("contact")
 
 
-def test_variable_names_the_root_for_both_kinds(home, tmp_path, monkeypatch, coarse_bogie_grid):
+def test_variable_names_the_root(home, tmp_path, monkeypatch, coarse_bogie_grid):
     root = tmp_path / "elsewhere"
     monkeypatch.setenv("TRAMBOGIE_CACHE_DIR", str(root))
     first_contact, first_bogie = _contact_table(), _bogie_table()
-    assert _files(root) == ["bogie", "contact"]
+    # one folder: the bogie's tables (straight and curve) are the contact library's
+    assert set(_files(root)) == {"contact"}
+    assert len(list(root.rglob("*.npy"))) == 3
     assert not (home / ".cache").exists()
     # the second build reads the files back: same values
     np.testing.assert_array_equal(_contact_table().values, first_contact.values)
     np.testing.assert_array_equal(_bogie_table().values, first_bogie.values)
-    assert len(list(root.rglob("*.npy"))) == 2
+    assert len(list(root.rglob("*.npy"))) == 3
 
 
 def test_unset_variable_caches_under_home(home, coarse_bogie_grid):
     _contact_table(), _bogie_table()
-    assert _files(home / ".cache" / "trambogie") == ["bogie", "contact"]
+    assert set(_files(home / ".cache" / "trambogie")) == {"contact"}
 
 
 def test_empty_variable_disables_disk_caches(home, tmp_path, monkeypatch, coarse_bogie_grid):
     monkeypatch.setenv("TRAMBOGIE_CACHE_DIR", "")
-    assert cache.cache_root() is None and cache.cache_dir("bogie") is None
+    assert cache.cache_root() is None and cache.cache_dir("contact") is None
     _contact_table(), _bogie_table()
     assert not list(tmp_path.rglob("*.npy"))
 
@@ -88,3 +97,5 @@ def test_obsolete_variable_is_named_in_a_warning(home, monkeypatch):
 def test_unknown_kind_is_refused():
     with pytest.raises(ValueError, match="'numba'"):
         cache.cache_dir("numba")
+    with pytest.raises(ValueError, match="'bogie'"):  # the bogie's own cache is gone
+        cache.cache_dir("bogie")

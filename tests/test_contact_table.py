@@ -3,6 +3,7 @@ continuous penetration, conicity closed forms, S1002/UIC60 figures."""
 
 from __future__ import annotations
 
+import json
 import math
 from functools import lru_cache
 
@@ -235,3 +236,42 @@ def test_cli_table_errors_are_one_line(capsys, tmp_path):
                             "--gauge", "1.435", "--back-to-back", "1.39", "--nominal-radius",
                             "0.34", "--shift-from", "0", "--shift-to", "0", "--shift-step", "1")
     assert code == 2 and "line 3" in err
+
+
+def test_wheelset_centres_follow_the_yaw():
+    """Each wheel centre lies d from the wheelset centre along the yawed, rolled axle
+    a = (-sin psi cos phi, cos psi cos phi, sin phi): y = shift +- d cos(phi) cos(psi)
+    (issue 10: the yaw was ignored, moving a yawed wheel outwards by d (1 - cos psi))."""
+    from trambogie.contact.profiles import grooved_rail, tram_wheel
+    from trambogie.contact.wheel import Wheelset
+    ws = Wheelset(tram_wheel(), grooved_rail(), 0.34, 1.435, back_to_back=1.39)
+    d = ws.offset
+    shift, z, roll, yaw = 0.002, 0.34, 0.003, 0.04
+    (yl, zl), (yr, zr) = ws.centres(shift, z, roll, yaw)
+    for y, zz, sign in ((yl, zl, 1.0), (yr, zr, -1.0)):
+        x = -sign * d * math.sin(yaw) * math.cos(roll)
+        assert math.hypot(math.hypot(x, y - shift), zz - z) == pytest.approx(d, rel=1e-14)
+        assert (y - shift) * sign == pytest.approx(d * math.cos(roll) * math.cos(yaw), rel=1e-14)
+    assert ws.centres(shift, z, roll) == ws.centres(shift, z, roll, 0.0)
+
+
+def test_flange_back_default_warns_about_a_commented_back_face(capsys):
+    """The shipped S1002 has its back face (-70 mm) commented out: without --flange-back the
+    first point (-69.61 mm) is used, with a warning naming the commented point."""
+    from trambogie.cli import main
+    args = ["contact", "table", "--wheel", "MBench_S1002_v3.prw", "--rail", "MBench_UIC60_v3.prr",
+            "--gauge", "1.435", "--back-to-back", "1.360", "--nominal-radius", "0.46",
+            "--shift-from", "0", "--shift-to", "0", "--shift-step", "0.001", "--json"]
+    assert main(args) == 0
+    out = capsys.readouterr()
+    assert "--flange-back -0.07" in out.err and "-70.000 mm" in out.err
+    res = json.loads(out.out)
+    assert res["flange_back"] == pytest.approx(-0.0696126, abs=1e-6)
+    assert res["flange_back_source"] == "first profile point" and res["warnings"]
+    assert main(args + ["--flange-back", "-0.070"]) == 0
+    out = capsys.readouterr()
+    assert "warning" not in out.err
+    res = json.loads(out.out)
+    assert res["flange_back"] == -0.070 and not res["warnings"]
+    # the wheel sits 0.39 mm further out: the offset is back_to_back/2 - flange_back
+    assert res["wheel_offset"] == pytest.approx(0.680 + 0.070, abs=1e-12)

@@ -210,7 +210,10 @@ def test_compiled_kernel_equals_numpy_evaluation():
     for j, sj in enumerate(s):
         got = np.array(ir.evaluate_nb(track.coefficients, track.s0, track.ds, float(sj)))
         assert np.allclose(got[:4], smp.values[:, j], rtol=1e-12, atol=1e-17)
-        assert np.allclose(got[4:], smp.first[:, j], rtol=1e-10, atol=1e-15)
+        assert np.allclose(got[4:8], smp.first[:, j], rtol=1e-10, atol=1e-15)
+        # second derivatives: the spline's (piecewise linear, continuous); the absolute
+        # tolerance is round-off of the cubic coefficients (1e-12 of values ~1e-3 m)
+        assert np.allclose(got[8:], smp.second[:, j], rtol=1e-8, atol=1e-13)
     # outside the samples: end values, zero slope
     assert np.array_equal(smp.values[:, -2], track.values[:, 0])
     assert not np.any(smp.first[:, -2:])

@@ -5,9 +5,9 @@ Setting it to an empty string disables every disk cache (tables are then rebuilt
 process and kept in memory only).  The variable is read at each use, not at import, so a
 test or a script may change it at run time.  Kinds (subfolders of the root):
 
-- ``contact``: contact-geometry tables of :mod:`trambogie.contact.wheel`;
-- ``bogie``: the slot-contact tables of the detailed bogie model
-  (:mod:`trambogie.bogie.contact_force`).
+- ``contact``: contact-geometry tables of :mod:`trambogie.contact.wheel` (also those of
+  the detailed bogie model, which uses that library's tables,
+  :mod:`trambogie.bogie.contact_force`).
 
 Every cache file's name carries a hash of what it depends on (profiles, grid and the code
 that computes it), so stale files are never read; deleting the folder is always safe.
@@ -21,7 +21,7 @@ import warnings
 from pathlib import Path
 
 ENV_VAR = "TRAMBOGIE_CACHE_DIR"
-KINDS = ("contact", "bogie")
+KINDS = ("contact",)
 _OBSOLETE_ENV_VAR = "TRAMBOGIE_CACHE"  # the bogie tables' former variable: now only warned about
 
 
@@ -37,7 +37,7 @@ def cache_root() -> Path | None:
 
 
 def cache_dir(kind: str) -> Path | None:
-    """Folder of one kind of cache file (``contact`` or ``bogie``); None when disabled."""
+    """Folder of one kind of cache file (``contact``); None when disabled."""
     if kind not in KINDS:
         raise ValueError(f"cache kind {kind!r} must be one of {', '.join(KINDS)}")
     root = cache_root()

@@ -218,7 +218,8 @@ def welch_psd(x: ArrayLike, ds: float, segment_length: float) -> tuple[np.ndarra
 # ---- the evaluator --------------------------------------------------------------------------
 @njit(cache=True)
 def evaluate_nb(coefficients: np.ndarray, s0: float, ds: float, s: float):
-    """Channels and their s-derivatives at ``s`` (compiled; plain arrays in, a tuple out).
+    """Channels and their first two s-derivatives at ``s`` (compiled; plain arrays in, a
+    tuple out).
 
     Parameters
     ----------
@@ -229,8 +230,10 @@ def evaluate_nb(coefficients: np.ndarray, s0: float, ds: float, s: float):
 
     Returns
     -------
-    (alignment, level, cross_level, gauge, d_alignment, d_level, d_cross_level, d_gauge):
-    values [m] and derivatives d/ds [-]; outside the samples the end values, zero slope.
+    (alignment, level, cross_level, gauge, d_alignment, d_level, d_cross_level, d_gauge,
+    dd_alignment, dd_level, dd_cross_level, dd_gauge): values [m], first derivatives d/ds
+    [-] and second derivatives d²/ds² [1/m]; outside the samples the end values with zero
+    derivatives.
     """
     n_cells = coefficients.shape[0]
     x = (s - s0) / ds
@@ -251,7 +254,11 @@ def evaluate_nb(coefficients: np.ndarray, s0: float, ds: float, s: float):
     d1 = slope * ((3.0 * c[1, 0] * u + 2.0 * c[1, 1]) * u + c[1, 2])
     d2 = slope * ((3.0 * c[2, 0] * u + 2.0 * c[2, 1]) * u + c[2, 2])
     d3 = slope * ((3.0 * c[3, 0] * u + 2.0 * c[3, 1]) * u + c[3, 2])
-    return v0, v1, v2, v3, d0, d1, d2, d3
+    e0 = slope * (6.0 * c[0, 0] * u + 2.0 * c[0, 1])
+    e1 = slope * (6.0 * c[1, 0] * u + 2.0 * c[1, 1])
+    e2 = slope * (6.0 * c[2, 0] * u + 2.0 * c[2, 1])
+    e3 = slope * (6.0 * c[3, 0] * u + 2.0 * c[3, 1])
+    return v0, v1, v2, v3, d0, d1, d2, d3, e0, e1, e2, e3
 
 
 @dataclass(frozen=True)
@@ -375,6 +382,24 @@ class Irregularities:
         of a periodic set the last sample, a repeat of the first, is left out)."""
         n = self.n - 1 if self.periodic else self.n
         return np.var(self.values[:, :n], axis=1)
+
+    def scaled(self, factor: float) -> Irregularities:
+        """The same track with every channel multiplied by ``factor`` [-]."""
+        if not (math.isfinite(factor) and factor >= 0):
+            raise ParameterError(f"irregularities: scale {factor!r} must be a finite number >= 0")
+        return Irregularities(self.s0, self.ds, self.values * factor,
+                              f"{self.source}, scaled x{factor:g}", self.periodic)
+
+    def faded_in(self, s_from: float, length: float) -> Irregularities:
+        """The channels multiplied by a raised-cosine ramp: 0 before ``s_from`` [m], rising
+        as (1 − cos(π (s − s_from)/length))/2 over ``length`` [m] (C¹), 1 after; so a run
+        can start on the ideal track.  ``length`` 0: a step at ``s_from``."""
+        if not (length >= 0 and math.isfinite(s_from)):
+            raise ParameterError(f"irregularities: fade-in length {length!r} m must be >= 0")
+        x = (self.s - s_from) / length if length > 0 else np.where(self.s >= s_from, 1.0, 0.0)
+        ramp = np.where(x <= 0, 0.0, np.where(x >= 1, 1.0, 0.5 * (1.0 - np.cos(np.pi * x))))
+        return Irregularities(self.s0, self.ds, self.values * ramp,
+                              f"{self.source}, faded in over {s_from:g}-{s_from + length:g} m")
 
     # ---- output -------------------------------------------------------------------------
     def write_csv(self, path: str | Path) -> Path:

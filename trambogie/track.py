@@ -1,7 +1,8 @@
-"""Track geometry: a straight, an optional clothoid transition and a circular curve.
+"""Track geometry: a straight, an optional clothoid transition and a circular curve, with
+optional cant, gradient and track irregularities.
 
-The track is a plane centre line (no cant, no gradient) made of three segments laid end to
-end with continuous position and heading:
+The centre line in plan is made of three segments laid end to end with continuous position
+and heading:
 
 1. a straight of length ``straight_length`` from the origin along the global x axis,
 2. an optional clothoid (Euler spiral) of length ``transition_length`` whose curvature grows
@@ -36,6 +37,24 @@ Conventions (the one place they are written down; other modules link here)
   of the transition if there is one); the full radius is reached at
   :attr:`Track.curve_start`.
 
+Cant, gradient, irregularities (optional, :class:`Track` fields): the cant D(s) and the
+gradient i(s) of :mod:`trambogie.track_cant` make the track frame at s the canted, graded
+frame Rz(ψ) Ry(−θ) Rx(ρ) (:meth:`Track.frame`; ρ the cant roll, negative in a left curve,
+θ = atan i); the irregularities of :mod:`trambogie.irregularities` move each rail
+(:func:`rail_frame_nb`, the frame the contact of one wheel is evaluated in):
+
+- the cross level c(s) rolls the cross-section by c/e about the centre line (e the
+  rail-centre distance), on top of the cant: raising the left rail by c/2, lowering the
+  right one by c/2 (the channels' definition, to first order in c/e);
+- the rail of side σ (+1 left, −1 right) is displaced by Δy = alignment + σ gauge/2
+  laterally and Δz = level vertically in that rolled frame, and turned in plan by the
+  slope Δy' (its heading); its curvature in plan is κ(s) + Δy''.
+
+The rail's pitch Δz' (a few mrad at most) and the deviations' variation over the
+contact's lead x (mm against wavelengths of metres) are neglected.  Points are projected
+onto the centre line in plan; on a gradient the rim centre's along-track offset
+(z sin θ, about 14 mm at 4 %) is kept as the local x of the wheel (:func:`rail_frame_nb`).
+
 Clothoid positions use the Fresnel integrals,
 ``∫_0^u cos(c t²) dt = sqrt(π/2c) C(u sqrt(2c/π))`` (and ``S`` for the sine), with
 ``c = kappa_curve / (2 transition_length)`` (Abramowitz & Stegun 7.3).
@@ -57,7 +76,9 @@ import numba
 import numpy as np
 from scipy.special import fresnel
 
+from trambogie.irregularities import Irregularities, evaluate_nb
 from trambogie.params import ParameterError
+from trambogie.track_cant import Cant, Gradient, piecewise_linear_nb, track_frame_nb
 
 STANDARD_GAUGE = 1.435  # m, between the rails' gauge faces (EN 13848-1, standard gauge)
 _SIDES = ("left", "right")
@@ -158,6 +179,9 @@ class Track:
     direction : "left" (counter-clockwise, default) or "right".
     transition_length : length of the clothoid between straight and curve [m] (0: none).
     gauge : track gauge [m]; the rails' reference lines are at ±gauge/2.
+    cant : optional :class:`trambogie.track_cant.Cant` (e.g. ``Cant.for_track``).
+    gradient : optional :class:`trambogie.track_cant.Gradient`.
+    irregularities : optional :class:`trambogie.irregularities.Irregularities`.
     """
 
     straight_length: float
@@ -166,9 +190,14 @@ class Track:
     direction: Literal["left", "right"] = "left"
     transition_length: float = 0.0
     gauge: float = STANDARD_GAUGE
+    cant: Cant | None = None
+    gradient: Gradient | None = None
+    irregularities: Irregularities | None = field(default=None, compare=False)
     _segments: tuple[_Segment, ...] = field(init=False, repr=False, compare=False)
     _bounds: tuple = field(init=False, repr=False, compare=False)
     _segment_table: np.ndarray = field(init=False, repr=False, compare=False)
+    _geometry_table: np.ndarray = field(init=False, repr=False, compare=False)
+    _irregularity_table: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self._check()
@@ -183,6 +212,11 @@ class Track:
             (seg, -math.inf if i == 0 else 0.0, math.inf if i == last else seg.length)
             for i, seg in enumerate(segs)))
         object.__setattr__(self, "_segment_table", _segment_table(self._bounds))
+        object.__setattr__(self, "_geometry_table", _geometry_table(self))
+        irr = self.irregularities
+        coef = (np.zeros((1, 4, 4)) if irr is None else np.ascontiguousarray(irr.coefficients))
+        coef.flags.writeable = False
+        object.__setattr__(self, "_irregularity_table", coef)
 
     def _check(self) -> None:
         checks = [
@@ -196,6 +230,9 @@ class Track:
         for name, ok, msg in checks:
             if not ok:
                 raise ParameterError(f"track: parameter {name!r} = {getattr(self, name)!r} {msg}")
+        if self.cant is not None and self.cant.curve_sign != self.sign:
+            raise ParameterError(f"track: the cant's curve_sign {self.cant.curve_sign:+g} does not "
+                                 f"match the {self.direction} curve")
         turn = self.curve_length / self.radius + 0.5 * self.transition_length / self.radius
         if turn >= 2.0 * math.pi:
             raise ParameterError(
@@ -292,11 +329,40 @@ class Track:
         return np.array([x, y, 0.0])
 
     def frame(self, s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Track frame at ``s``: origin (3,) [m] and rotation matrix (3, 3) track -> global."""
-        psi = self.heading(s)
-        c, si = math.cos(psi), math.sin(psi)
-        rot = np.array([[c, -si, 0.0], [si, c, 0.0], [0.0, 0.0, 1.0]])
-        return self.position(s), rot
+        """Track frame at ``s``: origin (3,) [m] and rotation matrix (3, 3) track -> global;
+        canted and graded when the track has cant or a gradient (module docstring; the
+        irregularities are not part of it)."""
+        if self.cant is None and self.gradient is None:
+            psi = self.heading(s)
+            c, si = math.cos(psi), math.sin(psi)
+            rot = np.array([[c, -si, 0.0], [si, c, 0.0], [0.0, 0.0, 1.0]])
+            return self.position(s), rot
+        from trambogie.track_cant import track_frame
+        return track_frame(self, s, self.cant, self.gradient)
+
+    def rail_frame(self, x: float, y: float, z: float, side: str) -> dict:
+        """The rail frame of side ``side`` at the global point (x, y, z) [m]
+        (:func:`rail_frame_nb`): ``s`` [m], ``curvature`` of the rail in plan [1/m],
+        ``local`` (3,) the point in the rail frame [m], ``rotation`` (3, 3) rail frame ->
+        global, ``origin`` (3,) [m]."""
+        R, O = np.empty((3, 3)), np.empty(3)
+        s_, kappa, xl, yl, zl = rail_frame_nb(self._segment_table, self._geometry_table,
+                                              self._irregularity_table, float(x), float(y),
+                                              float(z), 1.0 if side == "left" else -1.0, R, O)
+        return {"s": s_, "curvature": kappa, "local": np.array([xl, yl, zl]), "rotation": R,
+                "origin": O}
+
+    @property
+    def geometry_table(self) -> np.ndarray:
+        """Cant, gradient and irregularity header as a read-only float array (``G_*``) for
+        :func:`rail_frame_nb`."""
+        return self._geometry_table
+
+    @property
+    def irregularity_table(self) -> np.ndarray:
+        """The irregularities' spline coefficients (n-1, 4, 4) for :func:`rail_frame_nb`
+        (zeros (1, 4, 4) without irregularities)."""
+        return self._irregularity_table
 
     def to_global(self, s: float, lateral: float, vertical: float = 0.0) -> np.ndarray:
         """Global position [m] of the point (s, lateral, vertical) given in track coordinates."""
@@ -466,14 +532,15 @@ def _clothoid_closest(row, x: float, y: float) -> float:
 
 
 @numba.njit(cache=True)
-def project_nb(table, x: float, y: float) -> tuple[float, float, float]:
-    """:meth:`Track.project` compiled: (s, lateral, heading) of the global point (x, y).
+def project_full_nb(table, x: float, y: float) -> tuple[float, float, float, float]:
+    """:meth:`Track.project` compiled, with the curvature: (s, lateral, heading, κ(s)) of the
+    global point (x, y).
 
     ``table`` is :attr:`Track.segment_table`; same candidates, clamping and tie rule.
     """
     best = math.inf
     best_clamped = True
-    s_best = lat_best = psi_best = 0.0
+    s_best = lat_best = psi_best = kappa_best = 0.0
     for i in range(table.shape[0]):
         row = table[i]
         lo, hi = row[SEG_LO], row[SEG_HI]
@@ -507,5 +574,111 @@ def project_nb(table, x: float, y: float) -> tuple[float, float, float]:
         clamped = u == lo or u == hi
         if d2 < best or (best_clamped and not clamped and d2 <= best * (1 + 1e-12)):
             best, s_best, lat_best, psi_best = d2, row[SEG_S0] + u, dy * cp - dx * sp, psi
+            # beyond the ends the first/last segment continues (its curvature held)
+            kappa_best = row[SEG_KAPPA0] + row[SEG_RATE] * min(max(u, 0.0), row[SEG_LENGTH])
             best_clamped = clamped
-    return s_best, lat_best, psi_best
+    return s_best, lat_best, psi_best, kappa_best
+
+
+@numba.njit(cache=True)
+def project_nb(table, x: float, y: float) -> tuple[float, float, float]:
+    """:meth:`Track.project` compiled: (s, lateral, heading) of the global point (x, y)
+    (:func:`project_full_nb` without the curvature)."""
+    s, lateral, psi, _ = project_full_nb(table, x, y)
+    return s, lateral, psi
+
+
+# ---- cant, gradient, irregularities for compiled callers ----------------------------------
+# Header of Track.geometry_table, then the cant profile's stations, values and cumulative
+# integral (G_N_CANT each) and the gradient profile's (G_N_GRADIENT each).
+(G_GENERAL, G_RAIL_CENTRE_DISTANCE, G_PIVOT, G_CURVE_SIGN, G_N_CANT, G_N_GRADIENT, G_IRREGULAR,
+ G_IRR_S0, G_IRR_DS) = range(9)
+G_HEADER = 9
+
+
+def _geometry_table(track: Track) -> np.ndarray:
+    from trambogie.track_cant import RAIL_CENTRE_DISTANCE
+
+    cant, grad, irr = track.cant, track.gradient, track.irregularities
+    head = np.zeros(G_HEADER)
+    head[G_GENERAL] = float(cant is not None or grad is not None or irr is not None)
+    head[G_RAIL_CENTRE_DISTANCE] = (RAIL_CENTRE_DISTANCE if cant is None
+                                    else cant.rail_centre_distance)
+    head[G_PIVOT] = 0.0 if cant is None else cant.pivot_lateral
+    head[G_CURVE_SIGN] = track.sign
+    parts = [head]
+    for index, profile in ((G_N_CANT, None if cant is None else cant.profile),
+                           (G_N_GRADIENT, None if grad is None else grad.profile)):
+        arrays = ((np.zeros(1), np.zeros(1), np.zeros(1)) if profile is None
+                  else profile.arrays)
+        head[index] = arrays[0].size
+        parts += list(arrays)
+    if irr is not None:
+        head[G_IRREGULAR], head[G_IRR_S0], head[G_IRR_DS] = 1.0, irr.s0, irr.ds
+    table = np.concatenate(parts).astype(np.float64)
+    table.flags.writeable = False
+    return table
+
+
+@numba.njit(cache=True)
+def _profile_nb(geo, start: int, n: int, s: float) -> tuple[float, float]:
+    return piecewise_linear_nb(geo[start:start + n], geo[start + n:start + 2 * n],
+                               geo[start + 2 * n:start + 3 * n], s)
+
+
+@numba.njit(cache=True, inline="always")
+def rail_frame_nb(seg, geo, irr, px: float, py: float, pz: float, side: float, R, O):
+    """The frame of one rail at the global point p = (px, py, pz) (module docstring).
+
+    Projects p onto the centre line in plan and builds, at that arc length s, the canted,
+    graded track frame rolled by the cross level and, for the rail of ``side`` (+1 left,
+    −1 right), shifted by its irregular deviation and turned by its heading.  Writes the
+    rotation rail frame → global into ``R`` (3, 3) and its origin into ``O`` (3,).
+
+    Returns
+    -------
+    (s [m], curvature of the rail in plan [1/m], x, y, z of p in the rail frame [m]).
+    On a plane track without irregularities this is the track frame of the plan
+    projection: x = 0, y = the lateral offset, z = pz.
+    """
+    s, lateral, psi, kappa = project_full_nb(seg, px, py)
+    c, sn = math.cos(psi), math.sin(psi)
+    if geo[G_GENERAL] == 0.0:
+        R[0, 0], R[0, 1], R[0, 2] = c, -sn, 0.0
+        R[1, 0], R[1, 1], R[1, 2] = sn, c, 0.0
+        R[2, 0], R[2, 1], R[2, 2] = 0.0, 0.0, 1.0
+        O[0], O[1], O[2] = px + lateral * sn, py - lateral * c, 0.0
+        return s, kappa, 0.0, lateral, pz
+    e = geo[G_RAIL_CENTRE_DISTANCE]
+    n_c, n_g = int(geo[G_N_CANT]), int(geo[G_N_GRADIENT])
+    cant, _ = _profile_nb(geo, G_HEADER, n_c, s)
+    gradient, elevation = _profile_nb(geo, G_HEADER + 3 * n_c, n_g, s)
+    rho = -geo[G_CURVE_SIGN] * math.asin(cant / e)
+    dy = dz = yaw = dkappa = 0.0
+    if geo[G_IRREGULAR] != 0.0:
+        v = evaluate_nb(irr, geo[G_IRR_S0], geo[G_IRR_DS], s)
+        dy = v[0] + 0.5 * side * v[3]
+        dz = v[1]
+        yaw = v[4] + 0.5 * side * v[7]
+        dkappa = v[8] + 0.5 * side * v[11]
+        roll_irr = v[2] / e
+    else:
+        roll_irr = 0.0
+    # the cross-section of the graded, canted track at s
+    track_frame_nb(px + lateral * sn, py - lateral * c, psi, rho, math.atan(gradient),
+                   elevation, geo[G_PIVOT], R, O)
+    # rolled by the cross level about its origin, then the rail's offset and heading
+    cr, sr = math.cos(roll_irr), math.sin(roll_irr)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    for r in range(3):
+        a1 = cr * R[r, 1] + sr * R[r, 2]
+        a2 = -sr * R[r, 1] + cr * R[r, 2]
+        O[r] += a1 * dy + a2 * dz
+        a0 = R[r, 0]
+        R[r, 0] = cy * a0 + sy * a1
+        R[r, 1] = -sy * a0 + cy * a1
+        R[r, 2] = a2
+    dx0, dx1, dx2 = px - O[0], py - O[1], pz - O[2]
+    return (s, kappa + dkappa, R[0, 0] * dx0 + R[1, 0] * dx1 + R[2, 0] * dx2,
+            R[0, 1] * dx0 + R[1, 1] * dx1 + R[2, 1] * dx2,
+            R[0, 2] * dx0 + R[1, 2] * dx1 + R[2, 2] * dx2)

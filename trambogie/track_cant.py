@@ -42,6 +42,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -113,6 +114,35 @@ def equilibrium_speed(radius: ArrayLike, cant: ArrayLike,
 
 
 # ---- profiles along the track ---------------------------------------------------------------
+@numba.njit(cache=True)
+def piecewise_linear_nb(stations, values, cumulative, s: float) -> tuple[float, float]:
+    """(value, integral from the first station) at ``s`` of a :class:`PiecewiseLinear`
+    (its arrays :attr:`PiecewiseLinear.arrays`; right-continuous at a step, constant beyond
+    the ends).  The one evaluation of the profiles: the numpy methods call it too."""
+    n = stations.shape[0]
+    s0, v0 = stations[0], values[0]
+    if n == 1:
+        return v0, v0 * (s - s0)
+    if s < s0:
+        return v0, v0 * (s - s0)
+    if s > stations[n - 1]:
+        return values[n - 1], cumulative[n - 1] + values[n - 1] * (s - stations[n - 1])
+    i = np.searchsorted(stations, s, side="right") - 1  # the last knot <= s
+    i = min(max(i, 0), n - 2)
+    length = stations[i + 1] - stations[i]
+    u = 1.0  # a zero-length piece (a step) is only met at the ends: take its far side
+    if length > 0.0:
+        u = min(max((s - stations[i]) / length, 0.0), 1.0)
+    value = values[i] + u * (values[i + 1] - values[i])
+    return value, cumulative[i] + 0.5 * (values[i] + value) * (s - stations[i])
+
+
+@numba.njit(cache=True)
+def _piecewise_many_nb(stations, values, cumulative, s, out_value, out_integral) -> None:
+    for k in range(s.shape[0]):
+        out_value[k], out_integral[k] = piecewise_linear_nb(stations, values, cumulative, s[k])
+
+
 @dataclass(frozen=True)
 class PiecewiseLinear:
     """A function of arc length, linear between knots and constant beyond the ends.
@@ -145,9 +175,22 @@ class PiecewiseLinear:
     def constant(cls, value: float) -> PiecewiseLinear:
         return cls((0.0,), (float(value),))
 
+    @property
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(stations, values, cumulative integral at the stations) for
+        :func:`piecewise_linear_nb`."""
+        return self._s, self._v, self._cum
+
+    def _both(self, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        s = np.asarray(s, dtype=float)
+        flat = np.ascontiguousarray(s.reshape(-1))
+        value, integral = np.empty(flat.size), np.empty(flat.size)
+        _piecewise_many_nb(self._s, self._v, self._cum, flat, value, integral)
+        return value.reshape(s.shape), integral.reshape(s.shape)
+
     def __call__(self, s: ArrayLike) -> np.ndarray:
         """Value at ``s`` [m] (right-continuous at a step)."""
-        return self._evaluate(np.asarray(s, dtype=float), "right")
+        return self._both(s)[0]
 
     def left(self, s: ArrayLike) -> np.ndarray:
         """Left-hand limit at ``s`` (differs from the value at a step)."""
@@ -186,18 +229,7 @@ class PiecewiseLinear:
 
     def integral(self, s: ArrayLike) -> np.ndarray:
         """∫ from the first station to ``s`` [value · m] (exact for the linear pieces)."""
-        s = np.asarray(s, dtype=float)
-        s0, v0 = self._s[0], self._v[0]
-        if self._s.size == 1:
-            return v0 * (s - s0)
-        i = np.clip(np.searchsorted(self._s, s, side="right") - 1, 0, self._s.size - 2)
-        below = s < s0
-        beyond = s > self._s[-1]
-        sa, va = self._s[i], self._v[i]
-        vs = self(s)
-        inner = self._cum[i] + 0.5 * (va + vs) * (s - sa)
-        return np.where(below, v0 * (s - s0),
-                        np.where(beyond, self._cum[-1] + self._v[-1] * (s - self._s[-1]), inner))
+        return self._both(s)[1]
 
 
 @dataclass(frozen=True)
@@ -282,8 +314,14 @@ class Cant:
         y_p = sign(κ) e/2 (inner rail) or 0 (centre); the centre line rises by D/2 for
         ``pivot="inner"``."""
         rho = self.roll(s)
-        y_p = self.curve_sign * 0.5 * self.rail_centre_distance if self.pivot == "inner" else 0.0
+        y_p = self.pivot_lateral
         return y_p * (1.0 - np.cos(rho)), -y_p * np.sin(rho)
+
+    @property
+    def pivot_lateral(self) -> float:
+        """Lateral position y_p [m] of the pivot in the un-canted frame: the inner rail's
+        sign(κ) e/2 (``pivot="inner"``) or 0 (the centre line)."""
+        return self.curve_sign * 0.5 * self.rail_centre_distance if self.pivot == "inner" else 0.0
 
 
 @dataclass(frozen=True)
@@ -353,6 +391,30 @@ def lateral_acceleration(track, cant: Cant | None, speed: float, s: ArrayLike,
     return speed * speed * kappa * np.cos(phi) - GRAVITY * np.sin(phi)
 
 
+@numba.njit(cache=True)
+def track_frame_nb(x: float, y: float, psi: float, rho: float, theta: float, z: float,
+                   y_pivot: float, R, O) -> None:
+    """The canted, graded track frame (compiled; :func:`track_frame`): rotation
+    R = Rz(ψ) Ry(−θ) Rx(ρ) (3, 3) track → global and origin O (3,) of the centre line at
+    plan position (x, y) [m], elevation z [m], rotated by the roll ρ about the pivot at
+    lateral y_pivot [m] of the un-canted frame (0: the centre line)."""
+    cz, sz = math.cos(psi), math.sin(psi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cr, sr = math.cos(rho), math.sin(rho)
+    # Rg = Rz(psi) Ry(-theta): columns t (along), n (lateral, horizontal), k (normal)
+    tx, ty, tz = cz * ct, sz * ct, st
+    nx, ny = -sz, cz
+    kx, ky, kz = -cz * st, -sz * st, ct
+    R[0, 0], R[1, 0], R[2, 0] = tx, ty, tz
+    R[0, 1], R[1, 1], R[2, 1] = cr * nx + sr * kx, cr * ny + sr * ky, sr * kz
+    R[0, 2], R[1, 2], R[2, 2] = -sr * nx + cr * kx, -sr * ny + cr * ky, cr * kz
+    lateral = y_pivot * (1.0 - cr)
+    vertical = -y_pivot * sr
+    O[0] = x + nx * lateral + kx * vertical
+    O[1] = y + ny * lateral + ky * vertical
+    O[2] = z + kz * vertical
+
+
 def track_frame(track, s: float, cant: Cant | None = None,
                 gradient: Gradient | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Canted, graded track frame at ``s``: origin (3,) [m] and rotation (3, 3) track → global.
@@ -364,19 +426,10 @@ def track_frame(track, s: float, cant: Cant | None = None,
     rho = 0.0 if cant is None else float(cant.roll(s))
     theta = 0.0 if gradient is None else float(gradient.pitch(s))
     z = 0.0 if gradient is None else float(gradient.elevation(s))
-    cz, sz = math.cos(psi), math.sin(psi)
-    cy, sy = math.cos(-theta), math.sin(-theta)
-    cx, sx = math.cos(rho), math.sin(rho)
-    rz = np.array([[cz, -sz, 0.0], [sz, cz, 0.0], [0.0, 0.0, 1.0]])
-    ry = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
-    rx = np.array([[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]])
-    rot = rz @ ry @ rx
-    origin = np.array([x, y, z])
-    if cant is not None:
-        lateral, vertical = cant.origin_shift(s)
-        plane = rz @ ry  # the un-canted, graded frame
-        origin = origin + plane[:, 1] * float(lateral) + plane[:, 2] * float(vertical)
-    return origin, rot
+    R, O = np.empty((3, 3)), np.empty(3)
+    track_frame_nb(x, y, psi, rho, theta, z, 0.0 if cant is None else cant.pivot_lateral,
+                   R, O)
+    return O, R
 
 
 def deficiency_profile(track, cant: Cant | None, speed: float) -> PiecewiseLinear:

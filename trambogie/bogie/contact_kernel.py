@@ -6,17 +6,20 @@ conventions, rail placement); this module is the same chain with plain floats an
 only, so that Exudyn's Newton iteration costs one compiled call per residual for all four
 wheels instead of four Python user functions:
 
-1. track projection of the rim centre (:func:`trambogie.track.project_nb`);
-2. wheel pose in the rail-local frame, slot contacts from the contact table
-   (:func:`trambogie.contact.table.lookup_nb`; outside the table the caller falls back to
-   the direct geometry of :mod:`trambogie.contact.geometry`);
+1. the rail frame of the wheel at its arc length (:func:`trambogie.track.rail_frame_nb`:
+   track projection, curvature in plan, cant, gradient, irregularities);
+2. the wheel pose in that frame and the contacts of the contact library
+   (:func:`trambogie.contact.wheel.table_contacts_nb`: the table of the nearest track
+   curvature with the first-order correction for the rest; outside the tables the caller
+   falls back to :meth:`trambogie.contact.wheel.WheelOnRail.evaluate_direct`);
 3-5. Hertz normal force with damping, creepages, Polach/FASTSIM creep forces
-   (:func:`slot_forces_nb`).
+   (:func:`forces_from_contacts_nb`).
 
 Per wheel the interface is :func:`wheel_force`: the rim centre ``p`` [m], the unit axle
 direction pointing to the left ``axle``, the centre velocity ``v`` [m/s] and the angular
 velocity ``w`` [rad/s] (all global) in; the force [N] and the moment about the rim centre
-[N m] on the rim (global) out, one detail row per slot (columns ``D_*``) in ``detail``.
+[N m] on the rim (global) out, one detail row per slot (columns ``D_*``) in ``detail`` and
+the wheel's pose in its rail frame (columns ``W_*``) in ``pose``.
 
 Rim coordinates (:func:`rims_force`): each rim node is an Exudyn ``NodeRigidBodyRxyz``,
 q = (x, y, z, a, b, c) with R = Rx(a) Ry(b) Rz(c) and the node's z axis on the axle (the
@@ -30,7 +33,12 @@ depends on the spin angle c, so neither does the Jacobian: a Newton Jacobian sta
 while the wheels turn.  :func:`rims_jacobian` differentiates Q by central differences
 in compiled code (Exudyn's ObjectGenericODE2 convention: J = -f_ODE2 ∂Q/∂q - f_ODE2_t ∂Q/∂q̇).
 
-Parameters are packed into one float vector (:func:`pack_parameters`, indices ``CP_*``).
+Arguments are grouped in tuples: ``track`` = (segment table, geometry table, irregularity
+table) of :class:`trambogie.track.Track`; ``tables`` = (stack, index, curvatures,
+placement) of :func:`trambogie.contact.wheel.stack_tables` and the wheels' placements;
+``hertz`` = (lo, step, a, b, K) of a :class:`trambogie.contact.hertz.HertzTable`;
+``work`` = (slots (K, NQ), contacts (K, NC), R (n, 3, 3), O (n, 3)) buffers.  Contact
+settings are one float vector per wheel (:func:`pack_parameters`, indices ``CP_*``).
 """
 
 from __future__ import annotations
@@ -41,23 +49,45 @@ import numpy as np
 from numba import njit
 
 from trambogie.contact import tangential
-from trambogie.contact.geometry import Q_A, Q_ANGLE, Q_B, Q_GAP, Q_URAIL, Q_X, Q_ZRAIL
-from trambogie.contact.table import lookup_nb
-from trambogie.track import project_nb
+from trambogie.contact.hertz import hertz_table_nb
+from trambogie.contact.wheel import (
+    C_A,
+    C_ANGLE,
+    C_B,
+    C_NX,
+    C_NY,
+    C_NZ,
+    C_PEN,
+    C_PX,
+    C_PY,
+    C_PZ,
+    C_YRAIL,
+    table_contacts_nb,
+)
+from trambogie.track import rail_frame_nb
 
 MIN_ROLLING_SPEED = 0.1  # m/s; creepage denominator floor (standstill, static solution)
 MIN_CURVATURE = 1e-3  # 1/m; floor of the Hertz relative curvatures (conformal contact)
 
-# Columns of the per-slot detail rows written by slot_forces_nb.
+# Columns of the per-slot detail rows written by forces_from_contacts_nb: normal force,
+# creepages, creep forces (contact frame), contact point and normal (global), contact point
+# on the rail profile, lateral slip velocity, active flag, Hertz semi-axes a (rolling
+# direction) and b [m], contact angle δ [rad] (rail frame, + on the flange), the contact's
+# force on the wheel in the rail frame [N].
 (D_N, D_XI, D_ETA, D_PHI, D_FX, D_FY, D_MZ, D_PX, D_PY, D_PZ, D_NX, D_NY, D_NZ, D_URAIL,
- D_VLAT, D_ACTIVE) = range(16)
-N_DETAIL = 16
+ D_VLAT, D_ACTIVE, D_SEMI_A, D_SEMI_B, D_ANGLE, D_FTX, D_FTY, D_FTZ) = range(22)
+N_DETAIL = 22
 
-# Entries of the packed parameter vector.
-(CP_RADIUS, CP_RAIL_ORIGIN, CP_MU0, CP_A, CP_B, CP_G, CP_NU, CP_KA, CP_KS, CP_GRID, CP_METHOD,
- CP_NORMAL_DAMPING, CP_U_NOMINAL, CP_U0, CP_DU, CP_NU_COUNT, CP_R0, CP_DR, CP_NR, CP_Y0, CP_DY,
- CP_NY, CP_JUMP_TOL, CP_H_LO, CP_H_STEP) = range(25)
-N_PARAMETERS = 25
+# Columns of a wheel's pose row: arc length s [m] of its rail frame, rim centre (x, y, z)
+# and axle roll, yaw [rad] in the rail frame, the rail's curvature in plan [1/m], the
+# rolling speed V [m/s], 1 if the pose lay inside the contact tables.
+(W_S, W_X, W_Y, W_Z, W_ROLL, W_YAW, W_CURVATURE, W_SPEED, W_INSIDE) = range(9)
+N_POSE = 9
+
+# Entries of the packed contact-settings vector of a wheel.
+(CP_MU0, CP_A, CP_B, CP_G, CP_NU, CP_KA, CP_KS, CP_GRID, CP_METHOD,
+ CP_NORMAL_DAMPING) = range(10)
+N_PARAMETERS = 10
 
 # Central-difference steps of the Jacobian: far above round-off (1e-16 of 1e5 N over 1e-8 m
 # is 1e-3 N/m against contact stiffnesses of 1e8 N/m) and far below the scales of the
@@ -68,22 +98,14 @@ EPS_VELOCITY = 1e-6  # m/s and rad/s
 RIM_COORDINATES = 6
 
 
-def pack_parameters(radius: float, rail_origin: float, settings, G: float, method: int,
-                    table, hertz) -> np.ndarray:
-    """The parameter vector ``CP_*`` of one wheel/rail pair, its contact settings, its
-    :class:`~trambogie.contact.table.ContactTable` and its Hertz table."""
+def pack_parameters(settings, G: float, method: int) -> np.ndarray:
+    """The contact-settings vector ``CP_*`` of a wheel."""
     cp = np.zeros(N_PARAMETERS)
-    cp[CP_RADIUS], cp[CP_RAIL_ORIGIN] = radius, rail_origin
     cp[CP_MU0], cp[CP_A], cp[CP_B] = settings.mu0, settings.A, settings.B
     cp[CP_G], cp[CP_NU] = G, settings.poisson_ratio
     cp[CP_KA], cp[CP_KS] = settings.kA, settings.kS
     cp[CP_GRID], cp[CP_METHOD] = settings.fastsim_grid, method
     cp[CP_NORMAL_DAMPING] = settings.normal_damping
-    cp[CP_U_NOMINAL] = table.u_nominal
-    for base, grid in ((CP_U0, table.u), (CP_R0, table.roll), (CP_Y0, table.yaw)):
-        cp[base], cp[base + 1], cp[base + 2] = grid.start, grid.step, grid.count
-    cp[CP_JUMP_TOL] = table.jump_tol
-    cp[CP_H_LO], cp[CP_H_STEP] = hertz.lo, hertz.step
     return cp
 
 
@@ -96,57 +118,57 @@ def same_nb(a, b) -> bool:
     return True
 
 
-@njit(cache=True)
-def slot_forces_nb(slots, px, py, pz, vx, vy, vz, wx, wy, wz, c, sn, sg, rail_origin, lateral,
-                   V, h_lo, h_step, h_a, h_b, h_k, mu0, A, B, G, nu, kA, kS, grid, method,
-                   normal_damping, out):
-    """Steps 3-5 of :mod:`.contact_force` for the K slot contacts (compiled, plain floats).
+@njit(cache=True, inline="always")
+def forces_from_contacts_nb(contacts, R, O, x_local, curvature, px, py, pz, vx, vy, vz,
+                            wx, wy, wz, cp, hertz, detail, pose):
+    """Steps 3-5 of :mod:`.contact_force` for the K slot contacts of one wheel (compiled).
 
-    ``slots`` (K, NQ) rail-local slot contacts at the actual height; (c, sn) = (cos, sin) of
-    the track heading; ``sg`` +1 left rail, -1 right rail; ``h_*`` the Hertz table.  Writes
-    one detail row per slot into ``out`` (K, N_DETAIL) and returns the force and moment on
-    the rim (global).
+    ``contacts`` (K, NC): the contact library's rows (:class:`trambogie.contact.wheel.
+    WheelContacts` columns) in the rail frame (R, O) at the rim centre's local
+    x = ``x_local``; ``curvature``: the rail's curvature in plan [1/m].  Writes one detail
+    row per slot into ``detail`` (K, N_DETAIL) and the rolling speed into ``pose``; returns
+    the force and moment on the rim about its centre (global).
     """
     fx = fy = fz = mx = my = mz = 0.0
-    n_table = h_a.shape[0]
-    for k in range(slots.shape[0]):
-        for j in range(out.shape[1]):
-            out[k, j] = 0.0
-        gap = slots[k, Q_GAP]
-        if not (gap < 0.0) or not math.isfinite(gap):
+    h_lo, h_step, h_a, h_b, h_k = hertz
+    # rolling speed: the rim centre's speed along the track
+    V = max(abs(vx * R[0, 0] + vy * R[1, 0] + vz * R[2, 0]), MIN_ROLLING_SPEED)
+    pose[W_SPEED] = V
+    for k in range(contacts.shape[0]):
+        row = detail[k]
+        for j in range(row.shape[0]):
+            row[j] = 0.0
+        approach = contacts[k, C_PEN]
+        if not (approach > 0.0):
             continue
-        delta = slots[k, Q_ANGLE]
-        cd = math.cos(delta)
-        sd = math.sin(delta)
-        nx = sd * sg * sn
-        ny = -sd * sg * c
-        nz = cd
-        lat = sg * (rail_origin + slots[k, Q_URAIL])
-        xoff = slots[k, Q_X]
-        Px = px + xoff * c - (lat - lateral) * sn
-        Py = py + xoff * sn + (lat - lateral) * c
-        Pz = slots[k, Q_ZRAIL]
+        xk = contacts[k, C_PX]
+        lx, ly, lz = x_local + xk, contacts[k, C_PY], contacts[k, C_PZ]
+        Px = O[0] + R[0, 0] * lx + R[0, 1] * ly + R[0, 2] * lz
+        Py = O[1] + R[1, 0] * lx + R[1, 1] * ly + R[1, 2] * lz
+        Pz = O[2] + R[2, 0] * lx + R[2, 1] * ly + R[2, 2] * lz
+        ln0, ln1, ln2 = contacts[k, C_NX], contacts[k, C_NY], contacts[k, C_NZ]
+        nx = R[0, 0] * ln0 + R[0, 1] * ln1 + R[0, 2] * ln2
+        ny = R[1, 0] * ln0 + R[1, 1] * ln1 + R[1, 2] * ln2
+        nz = R[2, 0] * ln0 + R[2, 1] * ln1 + R[2, 2] * ln2
         rx, ry, rz = Px - px, Py - py, Pz - pz
         vPx = vx + wy * rz - wz * ry
         vPy = vy + wz * rx - wx * rz
         vPz = vz + wx * ry - wy * rx
-        approach = -gap * cd
-        Ac = max(slots[k, Q_A], MIN_CURVATURE)
-        Bc = max(slots[k, Q_B], MIN_CURVATURE)
-        x = (math.log(Bc / Ac) - h_lo) / h_step
-        x = min(max(x, 0.0), n_table - 1.000001)
-        i = int(x)
-        t = x - i
-        sa = Ac ** (-1.0 / 3.0)
-        a_unit = (h_a[i] + t * (h_a[i + 1] - h_a[i])) * sa
-        b_unit = (h_b[i] + t * (h_b[i + 1] - h_b[i])) * sa
-        stiff = (h_k[i] + t * (h_k[i + 1] - h_k[i])) / math.sqrt(Ac)
-        N = stiff * approach * math.sqrt(approach) - normal_damping * (vPx * nx + vPy * ny
-                                                                       + vPz * nz)
+        Ac = max(contacts[k, C_A], MIN_CURVATURE)
+        Bc = max(contacts[k, C_B], MIN_CURVATURE)
+        a_unit, b_unit, stiff = hertz_table_nb(h_lo, h_step, h_a, h_b, h_k, Ac, Bc)
+        N = stiff * approach * math.sqrt(approach) - cp[CP_NORMAL_DAMPING] * (
+            vPx * nx + vPy * ny + vPz * nz)
         if N <= 0.0:
             continue
-        tn = c * nx + sn * ny
-        xcx, xcy, xcz = c - tn * nx, sn - tn * ny, -tn * nz
+        # rolling direction: the rail's tangent at the contact (heading κ x in the rail
+        # frame) made normal to n; y = n × x
+        ch, sh = math.cos(curvature * xk), math.sin(curvature * xk)
+        tgx = R[0, 0] * ch + R[0, 1] * sh
+        tgy = R[1, 0] * ch + R[1, 1] * sh
+        tgz = R[2, 0] * ch + R[2, 1] * sh
+        tn = tgx * nx + tgy * ny + tgz * nz
+        xcx, xcy, xcz = tgx - tn * nx, tgy - tn * ny, tgz - tn * nz
         xl = math.sqrt(xcx * xcx + xcy * xcy + xcz * xcz)
         xcx, xcy, xcz = xcx / xl, xcy / xl, xcz / xl
         ycx = ny * xcz - nz * xcy
@@ -156,8 +178,10 @@ def slot_forces_nb(slots, px, py, pz, vx, vy, vz, wx, wy, wz, c, sn, sg, rail_or
         eta = (vPx * ycx + vPy * ycy + vPz * ycz) / V
         phi = (wx * nx + wy * ny + wz * nz) / V
         cb = N ** (1.0 / 3.0)
-        Fx, Fy, Mz = tangential.creep_forces_nb(method, a_unit * cb, b_unit * cb, N, xi, eta,
-                                                phi, V, mu0, A, B, G, nu, kA, kS, grid)
+        a, b = a_unit * cb, b_unit * cb
+        Fx, Fy, Mz = tangential.creep_forces_nb(
+            int(cp[CP_METHOD]), a, b, N, xi, eta, phi, V, cp[CP_MU0], cp[CP_A], cp[CP_B],
+            cp[CP_G], cp[CP_NU], cp[CP_KA], cp[CP_KS], int(cp[CP_GRID]))
         Fgx = N * nx + Fx * xcx + Fy * ycx
         Fgy = N * ny + Fx * xcy + Fy * ycy
         Fgz = N * nz + Fx * xcz + Fy * ycz
@@ -167,62 +191,56 @@ def slot_forces_nb(slots, px, py, pz, vx, vy, vz, wx, wy, wz, c, sn, sg, rail_or
         mx += ry * Fgz - rz * Fgy + Mz * nx
         my += rz * Fgx - rx * Fgz + Mz * ny
         mz += rx * Fgy - ry * Fgx + Mz * nz
-        row = out[k]
         row[D_N], row[D_XI], row[D_ETA], row[D_PHI] = N, xi, eta, phi
         row[D_FX], row[D_FY], row[D_MZ] = Fx, Fy, Mz
         row[D_PX], row[D_PY], row[D_PZ] = Px, Py, Pz
         row[D_NX], row[D_NY], row[D_NZ] = nx, ny, nz
-        row[D_URAIL] = slots[k, Q_URAIL]
-        row[D_VLAT] = -vPx * sn + vPy * c
+        row[D_URAIL] = contacts[k, C_YRAIL]
+        row[D_VLAT] = vPx * R[0, 1] + vPy * R[1, 1] + vPz * R[2, 1]
         row[D_ACTIVE] = 1.0
+        row[D_SEMI_A], row[D_SEMI_B] = a, b
+        row[D_ANGLE] = contacts[k, C_ANGLE]
+        row[D_FTX] = R[0, 0] * Fgx + R[1, 0] * Fgy + R[2, 0] * Fgz
+        row[D_FTY] = R[0, 1] * Fgx + R[1, 1] * Fgy + R[2, 1] * Fgz
+        row[D_FTZ] = R[0, 2] * Fgx + R[1, 2] * Fgy + R[2, 2] * Fgz
     return fx, fy, fz, mx, my, mz
 
 
-@njit(cache=True)
-def rail_pose_nb(px, py, ax0, ax1, ax2, sg, rail_origin, seg):
-    """Step 1-2 of :mod:`.contact_force`: (lateral, cos ψ, sin ψ, u_c, roll, yaw) of a rim
-    centre (px, py) with the unit axle direction (ax0, ax1, ax2) on the rail of side ``sg``."""
-    _, lateral, psi = project_nb(seg, px, py)
-    c, sn = math.cos(psi), math.sin(psi)
-    # wheel axis towards the field side in the rail-local (x, u, z) frame; the field
-    # direction is sg * (track y), so u-components carry sg twice (= 1)
-    ax = sg * (ax0 * c + ax1 * sn)
-    au = -ax0 * sn + ax1 * c
-    az = sg * ax2
-    roll = math.asin(max(-1.0, min(1.0, az)))
-    yaw = math.atan2(-ax, au)
-    return lateral, c, sn, sg * lateral - rail_origin, roll, yaw
+@njit(cache=True, inline="always")
+def wheel_pose_nb(i, px, py, pz, ax0, ax1, ax2, side, track, R, O, pose):
+    """Steps 1-2a: the rail frame (R, O) of wheel ``i`` at its rim centre p and the pose
+    (s, centre in the frame, roll, yaw, the rail's curvature) into ``pose`` (``W_*``)."""
+    seg, geo, irr = track
+    s, kappa, xl, yl, zl = rail_frame_nb(seg, geo, irr, px, py, pz, side, R, O)
+    # the axle (pointing to the left) in the rail frame: a = (-sin ψ cos φ, cos ψ cos φ,
+    # sin φ) of trambogie.contact
+    a0 = R[0, 0] * ax0 + R[1, 0] * ax1 + R[2, 0] * ax2
+    a1 = R[0, 1] * ax0 + R[1, 1] * ax1 + R[2, 1] * ax2
+    a2 = R[0, 2] * ax0 + R[1, 2] * ax1 + R[2, 2] * ax2
+    pose[W_S], pose[W_X], pose[W_Y], pose[W_Z] = s, xl, yl, zl
+    pose[W_ROLL] = math.asin(max(-1.0, min(1.0, a2)))
+    pose[W_YAW] = math.atan2(-a0, a1)
+    pose[W_CURVATURE] = kappa
 
 
-@njit(cache=True)
-def forces_from_slots_nb(slots, px, py, pz, vx, vy, vz, wx, wy, wz, lateral, c, sn, sg, cp,
-                         h_a, h_b, h_k, detail):
-    """Steps 3-5 for slot contacts at the actual height, with the packed parameters."""
-    V = max(abs(vx * c + vy * sn), MIN_ROLLING_SPEED)
-    return slot_forces_nb(
-        slots, px, py, pz, vx, vy, vz, wx, wy, wz, c, sn, sg, cp[CP_RAIL_ORIGIN], lateral, V,
-        cp[CP_H_LO], cp[CP_H_STEP], h_a, h_b, h_k, cp[CP_MU0], cp[CP_A], cp[CP_B], cp[CP_G],
-        cp[CP_NU], cp[CP_KA], cp[CP_KS], int(cp[CP_GRID]), int(cp[CP_METHOD]),
-        cp[CP_NORMAL_DAMPING], detail)
-
-
-@njit(cache=True)
-def wheel_force(px, py, pz, ax0, ax1, ax2, vx, vy, vz, wx, wy, wz, sg, cp, seg, values,
-                h_a, h_b, h_k, slots, detail):
-    """Force and moment on one rim (module docstring); the last value is False (and the rest
-    zero, ``detail`` untouched) when the wheel pose lies outside the contact table."""
-    lateral, c, sn, u_c, roll, yaw = rail_pose_nb(px, py, ax0, ax1, ax2, sg,
-                                                  cp[CP_RAIL_ORIGIN], seg)
-    inside = lookup_nb(values, cp[CP_U0], cp[CP_DU], int(cp[CP_NU_COUNT]), cp[CP_R0],
-                       cp[CP_DR], int(cp[CP_NR]), cp[CP_Y0], cp[CP_DY], int(cp[CP_NY]),
-                       u_c - cp[CP_U_NOMINAL], roll, yaw, cp[CP_JUMP_TOL], slots)
+@njit(cache=True, inline="always")
+def wheel_force(i, px, py, pz, ax0, ax1, ax2, vx, vy, vz, wx, wy, wz, side, cp, track, tables,
+                hertz, work, detail, pose):
+    """Force and moment on rim ``i`` (module docstring); the last value is False (and the
+    rest zero, ``detail`` untouched) when the wheel pose lies outside the contact tables."""
+    slots, contacts, Rs, Os = work
+    R, O = Rs[i], Os[i]
+    wheel_pose_nb(i, px, py, pz, ax0, ax1, ax2, side, track, R, O, pose)
+    stack, index, curvatures, placement = tables
+    inside = table_contacts_nb(stack, index[i], curvatures[i], placement[i], pose[W_Y],
+                               pose[W_Z], pose[W_ROLL], pose[W_YAW], pose[W_CURVATURE],
+                               slots, contacts, False)
+    pose[W_INSIDE] = 1.0 if inside else 0.0
     if not inside:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False
-    for k in range(slots.shape[0]):
-        slots[k, Q_GAP] += pz - cp[CP_RADIUS]
-    fx, fy, fz, mx, my, mz = forces_from_slots_nb(slots, px, py, pz, vx, vy, vz, wx, wy, wz,
-                                                  lateral, c, sn, sg, cp, h_a, h_b, h_k,
-                                                  detail)
+    fx, fy, fz, mx, my, mz = forces_from_contacts_nb(
+        contacts, R, O, pose[W_X], pose[W_CURVATURE], px, py, pz, vx, vy, vz, wx, wy, wz, cp,
+        hertz, detail, pose)
     return fx, fy, fz, mx, my, mz, True
 
 
@@ -247,19 +265,19 @@ def rim_state_nb(ref, q, qt, i):
     return state, G
 
 
-@njit(cache=True)
-def _rim_generalized(ref, q, qt, i, signs, freeze, frozen, cp, seg, values, h_a, h_b, h_k,
-                     slots, detail, out, offset):
-    """Q of rim ``i`` into out[offset:offset+6]; False if outside the contact table."""
+@njit(cache=True, inline="always")
+def _rim_generalized(ref, q, qt, i, signs, freeze, frozen, cp, track, tables, hertz, work,
+                     detail, pose, out, offset):
+    """Q of rim ``i`` into out[offset:offset+6]; False if outside the contact tables."""
     state, G = rim_state_nb(ref, q, qt, i)
     if freeze[i, 0]:  # frozen pose (damping budget of trambogie.bogie.crosscheck)
         state[:6] = frozen[i, :6]
     if freeze[i, 1]:  # frozen velocities
         state[6:] = frozen[i, 6:]
     fx, fy, fz, mx, my, mz, inside = wheel_force(
-        state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7],
-        state[8], state[9], state[10], state[11], signs[i], cp, seg, values, h_a, h_b, h_k,
-        slots, detail)
+        i, state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7],
+        state[8], state[9], state[10], state[11], signs[i], cp[i], track, tables, hertz,
+        work, detail, pose)
     out[offset], out[offset + 1], out[offset + 2] = fx, fy, fz
     for k in range(3):
         out[offset + 3 + k] = G[0, k] * mx + G[1, k] * my + G[2, k] * mz
@@ -267,34 +285,35 @@ def _rim_generalized(ref, q, qt, i, signs, freeze, frozen, cp, seg, values, h_a,
 
 
 @njit(cache=True)
-def rims_force(q, qt, ref, signs, freeze, frozen, cp, seg, values, h_a, h_b, h_k, slots,
-               detail, out):
+def rims_force(q, qt, ref, signs, freeze, frozen, cp, track, tables, hertz, work, detail,
+               poses, out):
     """Generalized contact forces of all rims into ``out`` (6 per rim, the order of ``ref``).
 
     ``freeze`` (n, 2) flags and ``frozen`` (n, 12) values replace a rim's pose (p, axle) and
-    velocities (v, w); ``detail`` (n, K, N_DETAIL).  Returns a bit mask of the rims outside
-    the contact table (their entries are zero: the caller evaluates them directly).
+    velocities (v, w); ``detail`` (n, K, N_DETAIL), ``poses`` (n, N_POSE).  Returns a bit
+    mask of the rims outside the contact tables (their entries are zero: the caller
+    evaluates them directly).
     """
     outside = 0
     for i in range(ref.shape[0]):
-        if not _rim_generalized(ref, q, qt, i, signs, freeze, frozen, cp, seg, values, h_a,
-                                h_b, h_k, slots, detail[i], out, RIM_COORDINATES * i):
+        if not _rim_generalized(ref, q, qt, i, signs, freeze, frozen, cp, track, tables, hertz,
+                                work, detail[i], poses[i], out, RIM_COORDINATES * i):
             outside |= 1 << i
     return outside
 
 
 @njit(cache=True)
-def rims_evaluate(q, qt, ref, signs, cp, seg, values, h_a, h_b, h_k, slots, detail, forces):
-    """Force and moment about the centre (global) of every rim into ``forces`` (n, 6) and
-    the detail rows into ``detail`` (n, K, N_DETAIL); returns the bit mask of the rims
-    outside the contact table (their rows are untouched)."""
+def rims_evaluate(q, qt, ref, signs, cp, track, tables, hertz, work, detail, poses, forces):
+    """Force and moment about the centre (global) of every rim into ``forces`` (n, 6), the
+    detail rows into ``detail`` (n, K, N_DETAIL) and the poses into ``poses``; returns the
+    bit mask of the rims outside the contact tables (their force rows are untouched)."""
     outside = 0
     for i in range(ref.shape[0]):
         state, _ = rim_state_nb(ref, q, qt, i)
         fx, fy, fz, mx, my, mz, inside = wheel_force(
-            state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7],
-            state[8], state[9], state[10], state[11], signs[i], cp, seg, values, h_a, h_b,
-            h_k, slots, detail[i])
+            i, state[0], state[1], state[2], state[3], state[4], state[5], state[6], state[7],
+            state[8], state[9], state[10], state[11], signs[i], cp[i], track, tables, hertz,
+            work, detail[i], poses[i])
         if not inside:
             outside |= 1 << i
             continue
@@ -304,13 +323,13 @@ def rims_evaluate(q, qt, ref, signs, cp, seg, values, h_a, h_b, h_k, slots, deta
 
 
 @njit(cache=True)
-def rims_jacobian(q, qt, ref, signs, freeze, frozen, cp, seg, values, h_a, h_b, h_k, slots,
-                  detail, f_ode2, f_ode2_t, out):
+def rims_jacobian(q, qt, ref, signs, freeze, frozen, cp, track, tables, hertz, work, detail,
+                  poses, f_ode2, f_ode2_t, out):
     """-f_ODE2 ∂Q/∂q - f_ODE2_t ∂Q/∂q̇ by central differences into ``out`` (n·6, n·6).
 
     Q of a rim depends on its own coordinates only (block diagonal) and not on its spin
     angle c (module docstring), whose column is zero.  Returns the bit mask of the rims
-    outside the contact table at any of the evaluations (their blocks are zero).
+    outside the contact tables at any of the evaluations (their blocks are zero).
     """
     out[:, :] = 0.0
     qp = q.copy()
@@ -331,11 +350,11 @@ def rims_jacobian(q, qt, ref, signs, freeze, frozen, cp, seg, values, h_a, h_b, 
             for k in range(columns):
                 x0 = vec[j + k]
                 vec[j + k] = x0 + eps
-                ok &= _rim_generalized(ref, qp, qtp, i, signs, freeze, frozen, cp, seg, values,
-                                       h_a, h_b, h_k, slots, detail[i], plus, 0)
+                ok &= _rim_generalized(ref, qp, qtp, i, signs, freeze, frozen, cp, track,
+                                       tables, hertz, work, detail[i], poses[i], plus, 0)
                 vec[j + k] = x0 - eps
-                ok &= _rim_generalized(ref, qp, qtp, i, signs, freeze, frozen, cp, seg, values,
-                                       h_a, h_b, h_k, slots, detail[i], minus, 0)
+                ok &= _rim_generalized(ref, qp, qtp, i, signs, freeze, frozen, cp, track,
+                                       tables, hertz, work, detail[i], poses[i], minus, 0)
                 scale = -factor / ((x0 + eps) - (x0 - eps))
                 vec[j + k] = x0
                 for r in range(RIM_COORDINATES):

@@ -136,7 +136,8 @@ class StateSampler:
         """(detail (n, K, N_DETAIL), forces (n, 6): force and moment about the rim centre,
         global) of every rim at the state (q, qt) (full ODE2 vectors)."""
         g = self._rim_gather
-        return self._rims.evaluate(q[g], qt[g])
+        detail, forces, _ = self._rims.evaluate(q[g], qt[g])
+        return detail, forces
 
     def sample(self, q: np.ndarray, qt: np.ndarray) -> dict:
         """One instant in the keys of docs/results-format.md (without the N axis)."""
@@ -147,7 +148,7 @@ class StateSampler:
             out[pos_key] = pos[k]
             out[rot_key] = rot[k]
         g = self._rim_gather
-        detail = self._rims.details(q[g], qt[g])
+        detail, poses = self._rims.details(q[g], qt[g])
         # one array per quantity for all wheels, then a view per wheel
         columns = (detail[:, :, ck.D_ACTIVE] > 0.5, detail[:, :, ck.D_N],
                    detail[:, :, ck.D_XI:ck.D_PHI + 1], detail[:, :, ck.D_FX:ck.D_MZ + 1],

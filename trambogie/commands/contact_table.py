@@ -17,7 +17,15 @@ import numpy as np
 
 from trambogie.errors import UserError
 from trambogie.commands.common import add_json_option, print_json, to_jsonable
-from trambogie.contact.profiles import Profile, grooved_rail, read_profile, tram_wheel
+import sys
+
+from trambogie.contact.profiles import (
+    Profile,
+    commented_points,
+    grooved_rail,
+    read_profile,
+    tram_wheel,
+)
 from trambogie.contact.table import equivalent_conicity
 from trambogie.contact.wheel import Wheelset
 from trambogie.outputs import writable_file
@@ -47,7 +55,11 @@ def register_table(contact_subparsers) -> None:
     p.add_argument("--gauge-height", type=float, default=0.014, metavar="M",
                    help="gauge measured this far below the top of the rail [m] (0.014)")
     p.add_argument("--flange-back", type=float, default=None, metavar="M",
-                   help="wheel profile y of the back face [m] (default: first profile point)")
+                   help="wheel profile y [m] of the flange's back face, from which "
+                        "--back-to-back is measured (default: the profile's first point, its "
+                        "most negative y; a file whose real back face is commented out, such "
+                        "as the shipped MBench_S1002_v3.prw at -70 mm, needs it: "
+                        "--flange-back -0.070; a warning names such points)")
     p.add_argument("--shift-from", type=float, required=True, metavar="M")
     p.add_argument("--shift-to", type=float, required=True, metavar="M")
     p.add_argument("--shift-step", type=float, required=True, metavar="M")
@@ -81,6 +93,23 @@ def _profile(name: str, kind: str, flange_back: float | None) -> Profile:
                         f"{', '.join(BUILTIN)})")
     options = {"flange_back": flange_back} if kind == "wheel" else {}
     return read_profile(Path(name), kind=kind, **options)
+
+
+def flange_back_warning(name: str, wheel: Profile) -> str | None:
+    """The warning for a wheel file read without --flange-back whose point table holds
+    commented-out points beyond its first point (a back face left out of the profile): the
+    default flange back (the first point) is then probably not the back face."""
+    if name in BUILTIN:
+        return None
+    beyond = [y for y, _ in commented_points(name) if y < wheel.flange_back - 1e-9]
+    if not beyond:
+        return None
+    back = min(beyond)
+    return (f"--wheel {name}: the flange back (from which --back-to-back is measured) is "
+            f"taken at the profile's first point, y = {wheel.flange_back * 1e3:.3f} mm, but the "
+            f"file's point table has commented-out points beyond it down to y = "
+            f"{back * 1e3:.3f} mm; if that is the real back face, give --flange-back "
+            f"{back:.4g}")
 
 
 def _option(name: str) -> str:
@@ -159,6 +188,9 @@ def compute_table(args) -> dict:
     shifts = _check(args)
     wheel = _profile(args.wheel, "wheel", args.flange_back)
     rail = _profile(args.rail, "rail", None)
+    warning = None if args.flange_back is not None else flange_back_warning(args.wheel, wheel)
+    if warning:
+        print(f"trambogie: warning: {warning}", file=sys.stderr)
     ws = Wheelset(wheel, rail, args.nominal_radius, args.gauge, back_to_back=args.back_to_back,
                   gauge_height=args.gauge_height)
     _check_wheelset(ws, args)
@@ -172,7 +204,11 @@ def compute_table(args) -> dict:
         "wheel": wheel.name, "rail": rail.name,
         "gauge": args.gauge, "back_to_back": args.back_to_back,
         "nominal_radius": args.nominal_radius, "gauge_height": args.gauge_height,
-        "flange_back": wheel.flange_back, "yaw_per_shift": args.yaw_per_shift,
+        "flange_back": wheel.flange_back,
+        "flange_back_source": ("--flange-back" if args.flange_back is not None
+                               else "first profile point"),
+        "warnings": [warning] if warning else [],
+        "yaw_per_shift": args.yaw_per_shift,
         "wheel_offset": ws.offset, "rail_offset": ws.left.rail_offset,
         "shifts": rows,
     }

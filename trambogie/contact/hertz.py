@@ -41,7 +41,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
+import numba
+import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipkm1
 
@@ -251,3 +254,58 @@ def hertz_from_approach(A: float, B: float, approach: float, G: float, poisson: 
     N, dN = hc.normal_force_and_stiffness(approach)
     a, b = hc.semi_axes(N)
     return HertzContact(a, b, hc.max_pressure(N), approach, N, dN)
+
+
+# ---- tabulated constants for compiled callers (the multibody contact kernel) -------------
+HERTZ_LOG_RATIO = (-9.0, 9.0, 0.025)  # ln(B/A) grid of HertzTable: lo, hi, step
+
+
+@numba.njit(cache=True)
+def hertz_table_nb(lo: float, step: float, a_tab, b_tab, k_tab, A: float, B: float):
+    """(a_unit [m N^-1/3], b_unit, K_H [N m^-3/2]) from a :class:`HertzTable`'s arrays.
+
+    Linear interpolation in ln(B/A) (clamped to the table), then the exact scaling of
+    Hertz's formulas with the curvature: a, b ∝ A^(-1/3), K_H ∝ A^(-1/2).  A, B > 0.
+    """
+    n = a_tab.shape[0]
+    x = (math.log(B / A) - lo) / step
+    x = min(max(x, 0.0), n - 1.000001)
+    i = int(x)
+    t = x - i
+    sa = A ** (-1.0 / 3.0)
+    a_unit = (a_tab[i] + t * (a_tab[i + 1] - a_tab[i])) * sa
+    b_unit = (b_tab[i] + t * (b_tab[i + 1] - b_tab[i])) * sa
+    stiff = (k_tab[i] + t * (k_tab[i + 1] - k_tab[i])) / math.sqrt(A)
+    return a_unit, b_unit, stiff
+
+
+class HertzTable:
+    """Hertz constants of :func:`hertz_constants` tabulated over the curvature ratio q = B/A
+    (the shape depends on q only), for compiled callers (:func:`hertz_table_nb`).
+
+    At A = 1 1/m the table holds a_unit, b_unit and K_H; for a curvature A the scaling
+    a, b ∝ A^(-1/3), K_H ∝ A^(-1/2) of Hertz's formulas (all curvatures multiplied by A)
+    restores them exactly.  Linear interpolation in ln q with step 0.025: relative error
+    below 1e-4 (tests/test_bogie_model.py); exact at the nodes; q is clamped to
+    [e^-9, e^9] (axis ratios beyond any wheel-rail contact).
+    """
+
+    def __init__(self, G: float, poisson: float) -> None:
+        lo, hi, step = HERTZ_LOG_RATIO
+        self.lo, self.step = lo, step
+        self.n = int(round((hi - lo) / step)) + 1
+        consts = [hertz_constants(1.0, math.exp(lo + i * step), G, poisson)
+                  for i in range(self.n)]
+        self.a = np.array([hc.a_unit for hc in consts])
+        self.b = np.array([hc.b_unit for hc in consts])
+        self.k = np.array([hc.stiffness for hc in consts])
+
+    def constants(self, A: float, B: float) -> tuple[float, float, float]:
+        """(a_unit [m N^-1/3], b_unit, K_H [N m^-3/2]) for curvatures A, B [1/m] > 0."""
+        return hertz_table_nb(self.lo, self.step, self.a, self.b, self.k, float(A), float(B))
+
+
+@lru_cache(maxsize=8)
+def hertz_table(G: float, poisson: float) -> HertzTable:
+    """Cached :class:`HertzTable` per material (shear modulus G [Pa], Poisson's ratio)."""
+    return HertzTable(G, poisson)

@@ -191,8 +191,25 @@ def _parse_point(text: str, path: Path, lineno: int) -> tuple[float, float]:
     return y, z
 
 
-def _read_simpack_blocks(path: Path) -> tuple[dict[str, float], list, list[int]]:
-    """Keys (as floats) and the raw points with their line numbers."""
+def _commented_point(raw: str) -> tuple[float, float] | None:
+    """(y, z) of a point line that is commented out (``! y z``), else None."""
+    text = raw.strip()
+    if not text.startswith("!"):
+        return None
+    parts = text[1:].replace(",", " ").split()
+    if len(parts) not in (2, 3):
+        return None
+    try:
+        y, z = float(parts[0]), float(parts[1])
+    except ValueError:
+        return None
+    return (y, z) if math.isfinite(y) and math.isfinite(z) else None
+
+
+def _read_simpack_blocks(path: Path,
+                         commented: list | None = None) -> tuple[dict[str, float], list, list[int]]:
+    """Keys (as floats) and the raw points with their line numbers; the points commented
+    out inside the point table are appended to ``commented`` if given."""
     keys = dict(_SIMPACK_KEYS)
     points: list[tuple[float, float]] = []
     lines: list[int] = []
@@ -203,6 +220,9 @@ def _read_simpack_blocks(path: Path) -> tuple[dict[str, float], list, list[int]]
     for lineno, raw in enumerate(text, start=1):
         line = _strip_comment(raw)
         if not line:
+            point = _commented_point(raw) if in_points and commented is not None else None
+            if point is not None:
+                commented.append(point)
             continue
         low = line.lower()
         if low == "point.begin":
@@ -262,8 +282,16 @@ def read_simpack(path: str | Path, smoothing: float = 0.0,
         raise ParameterError(f"{path}: units.len.f must be > 0, got {keys['units.len.f']}")
     if len(pts) < MIN_POINTS:
         raise ParameterError(f"{path}: at least {MIN_POINTS} points needed, got {len(pts)}")
-    yz = np.array(pts, dtype=float)
-    idx = np.array(lines)
+    y, z, idx = _simpack_transform(keys, np.array(pts, dtype=float), np.array(lines))
+    return _as_graph(y, z, idx, kind, path, smoothing, flange_back,
+                     f"the file declares units.len.f = {keys['units.len.f']:g} file units per "
+                     "metre: 1000 for mm, 1 for m")
+
+
+def _simpack_transform(keys: dict[str, float], yz: np.ndarray,
+                       lines: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SIMPACK's processing (module docstring: shift, rotate, bounds, mirror, inversion,
+    unit factor; z flipped to point up) of file points (n, 2) with their line numbers."""
     y = yz[:, 0] + keys["shift.y"]
     z = yz[:, 1] + keys["shift.z"]
     angle = keys["rotate"] / keys["units.ang.f"]
@@ -275,17 +303,30 @@ def read_simpack(path: str | Path, smoothing: float = 0.0,
         keep &= (y >= keys["bound.y.min"]) & (y <= keys["bound.y.max"])
     if keys["bound.z.min"] < keys["bound.z.max"]:
         keep &= (z >= keys["bound.z.min"]) & (z <= keys["bound.z.max"])
-    y, z, idx = y[keep], z[keep], idx[keep]
+    y, z, lines = y[keep], z[keep], lines[keep]
     if keys["mirror.y"] == 1.0:
         y = -y
     if keys["mirror.z"] == 1.0:
         z = -z
     if keys["inversion"] == 1.0:
-        y, z, idx = y[::-1], z[::-1], idx[::-1]
-    y, z = y / keys["units.len.f"], -z / keys["units.len.f"]  # file z is down
-    return _as_graph(y, z, idx, kind, path, smoothing, flange_back,
-                     f"the file declares units.len.f = {keys['units.len.f']:g} file units per "
-                     "metre: 1000 for mm, 1 for m")
+        y, z, lines = y[::-1], z[::-1], lines[::-1]
+    return y / keys["units.len.f"], -z / keys["units.len.f"], lines  # file z is down
+
+
+def commented_points(path: str | Path) -> np.ndarray:
+    """Points (k, 2) [m], profile frame, that a SIMPACK file's point table holds commented
+    out (``! y z`` lines between point.begin and point.end), e.g. the back face of the
+    Manchester benchmark's S1002 at y = -70 mm; empty for other files.  A wheel read from
+    the file takes its flange back at its first real point unless told otherwise."""
+    path = resources.locate("profiles", path)
+    if path.suffix.lower() not in (".prw", ".prr") or not path.is_file():
+        return np.empty((0, 2))
+    found: list = []
+    keys, _, _ = _read_simpack_blocks(path, found)
+    if not found or keys["units.len.f"] <= 0.0:
+        return np.empty((0, 2))
+    y, z, _ = _simpack_transform(keys, np.array(found, dtype=float), np.arange(len(found)))
+    return np.column_stack([y, z])
 
 
 # Lateral extent of a wheel or rail profile: 60 ... 160 mm in practice; outside this range

@@ -111,7 +111,7 @@ class WheelContacts:
 
 
 @numba.njit(cache=True)
-def _to_track(slots, dz, side, y_rail, curvature, table_curvature, out):
+def _to_track(slots, dz, side, y_rail, curvature, table_curvature, out, full=True):
     """Rail-local slot contacts (K, NQ) -> track-frame WheelContacts columns (K, NC).
 
     ``curvature`` κ [1/m] of the track in plan (positive: curving to the left, +y): the
@@ -120,11 +120,12 @@ def _to_track(slots, dz, side, y_rail, curvature, table_curvature, out):
     ``table_curvature`` κ_t; the difference enters the gap to first order, by the envelope
     theorem: Δgap = tan δ side (κ - κ_t) x²/2 (side κ is the curvature in the rail-local
     frame), and Hertz A gains the rail's curvature along the track, side (κ - κ_t) sin δ / 2.
+    ``full=False`` (a force evaluation): a slot without overlap gets its gap, active and
+    penetration columns only.
     """
     for k in range(slots.shape[0]):
         angle = slots[k, 6]
         x = slots[k, 1]
-        ca, sa = math.cos(angle), math.sin(angle)
         shift, heading, correction = 0.0, 0.0, 0.0
         if x == x:  # not NaN (a slot with no rail below)
             shift = 0.5 * curvature * x * x
@@ -132,9 +133,13 @@ def _to_track(slots, dz, side, y_rail, curvature, table_curvature, out):
             if curvature != table_curvature:
                 correction = math.tan(angle) * side * 0.5 * (curvature - table_curvature) * x * x
         gap = slots[k, 0] + dz + correction
-        ny = -side * sa
         out[k, 0] = 1.0 if gap < 0.0 else 0.0
         out[k, 1] = -gap * slots[k, 11] if gap < 0.0 else 0.0  # continuous cos δ column
+        out[k, 14] = gap
+        if not (full or gap < 0.0):
+            continue
+        ca, sa = math.cos(angle), math.sin(angle)
+        ny = -side * sa
         out[k, 2] = x
         out[k, 3] = y_rail + side * slots[k, 2] + shift
         out[k, 4] = slots[k, 3]
@@ -147,20 +152,60 @@ def _to_track(slots, dz, side, y_rail, curvature, table_curvature, out):
         out[k, 11] = slots[k, 9]
         out[k, 12] = slots[k, 4]
         out[k, 13] = slots[k, 2]
-        out[k, 14] = gap
         out[k, 15] = slots[k, 5]
         out[k, 16] = slots[k, 3]
         out[k, 17] = slots[k, 10]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _lookup_to_track(values, u0, du, nu, r0, dr, nr, y0, dy, ny, u, roll, yaw, jump_tol,
-                     dz, side, y_rail, curvature, table_curvature, slots, out):
+                     dz, side, y_rail, curvature, table_curvature, slots, out, full=True):
     """Table lookup and track-frame conversion in one compiled call; False outside."""
     if not _lookup(values, u0, du, nu, r0, dr, nr, y0, dy, ny, u, roll, yaw, jump_tol, slots):
         return False
-    _to_track(slots, dz, side, y_rail, curvature, table_curvature, out)
+    _to_track(slots, dz, side, y_rail, curvature, table_curvature, out, full)
     return True
+
+
+@numba.njit(cache=True)
+def nearest_curvature_nb(curvatures, curvature: float) -> int:
+    """Index of the table curvature nearest to ``curvature`` (the first of equals)."""
+    best = 0
+    for j in range(1, curvatures.shape[0]):
+        if abs(curvatures[j] - curvature) < abs(curvatures[best] - curvature):
+            best = j
+    return best
+
+
+# Entries of the placement-and-grid vector of a wheel (WheelOnRail.placement) that compiled
+# callers hand to table_contacts_nb.
+(P_SIDE, P_Y_RAIL, P_RADIUS, P_U_NOMINAL, P_U0, P_DU, P_NU, P_R0, P_DR, P_NR, P_Y0, P_DY,
+ P_NY, P_JUMP_TOL) = range(14)
+N_PLACEMENT = 14
+
+
+@numba.njit(cache=True, inline="always")
+def table_contacts_nb(stack, index, curvatures, placement, y_c, z_c, roll, yaw, curvature,
+                      slots, out, full=True):
+    """:meth:`WheelOnRail.evaluate` compiled: the contacts (K, NC) of a wheel in the track
+    frame from the table of the nearest curvature; False (``out`` untouched) outside it.
+
+    ``stack`` (T, n_u, n_roll, n_yaw, K, NQ) holds tables of one grid; the wheel's tables are
+    ``stack[index[j]]`` for the track curvatures ``curvatures[j]`` [1/m] (track sign);
+    ``placement`` is :attr:`WheelOnRail.placement`.  Pose (y_c, z_c, roll, yaw) and
+    ``curvature`` as in :meth:`WheelOnRail.evaluate`; ``full=False``: the rows of slots
+    without overlap hold their gap, active and penetration columns only (a force
+    evaluation needs no more).
+    """
+    j = nearest_curvature_nb(curvatures, curvature)
+    g = placement
+    side = g[P_SIDE]
+    y_rail = g[P_Y_RAIL]
+    return _lookup_to_track(
+        stack[index[j]], g[P_U0], g[P_DU], int(g[P_NU]), g[P_R0], g[P_DR], int(g[P_NR]),
+        g[P_Y0], g[P_DY], int(g[P_NY]), side * (y_c - y_rail) - g[P_U_NOMINAL], side * roll,
+        side * yaw, g[P_JUMP_TOL], z_c - g[P_RADIUS], side, y_rail, curvature, curvatures[j],
+        slots, out, full)
 
 
 def gauge_point(rail: Profile, gauge_height: float, step: float = 1e-5) -> float:
@@ -179,6 +224,40 @@ def gauge_point(rail: Profile, gauge_height: float, step: float = 1e-5) -> float
 
 
 _TABLE_CACHE: dict[tuple, object] = {}
+_ONE = np.zeros(1, dtype=np.int64)
+
+
+def stack_tables(wheels) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One stack of the distinct tables of several :class:`WheelOnRail` (for a compiled
+    caller evaluating them all, :func:`table_contacts_nb`).
+
+    Returns
+    -------
+    stack : (T, n_u, n_roll, n_yaw, K, NQ), each distinct table once.
+    index : (n_wheels, M) int, the stack entries of each wheel's tables (M the largest
+        number of tables of a wheel; shorter lists repeat their last entry).
+    curvatures : (n_wheels, M) [1/m], the track curvature of each entry.
+    """
+    tables: list[ContactTable] = []
+    rows = []
+    for w in wheels:
+        if not w.tables:
+            raise ParameterError("stack_tables: a wheel without contact tables")
+        row = []
+        for kappa, tab in w.tables.items():
+            ids = [id(t) for t in tables]
+            if id(tab) not in ids:
+                tables.append(tab)
+            row.append(([id(t) for t in tables].index(id(tab)), kappa))
+        rows.append(row)
+    shapes = {t.values.shape for t in tables}
+    grids = {(t.u, t.roll, t.yaw, t.jump_tol) for t in tables}
+    if len(shapes) > 1 or len(grids) > 1:
+        raise ParameterError("stack_tables: all contact tables must share one grid (TableSpec)")
+    m = max(len(r) for r in rows)
+    index = np.array([[e[0] for e in r] + [r[-1][0]] * (m - len(r)) for r in rows], np.int64)
+    curvatures = np.array([[e[1] for e in r] + [r[-1][1]] * (m - len(r)) for r in rows])
+    return np.stack([t.values for t in tables]), index, curvatures
 
 
 @dataclass(frozen=True)
@@ -266,11 +345,20 @@ class WheelOnRail:
                                                    self.sign * float(kappa))
         self.table = self.tables.get(0.0, next(iter(self.tables.values()), None))
         self._slots = np.empty((K_SLOTS, NQ))
-        self._args = {kappa: (
-            tab.values, tab.u.start, tab.u.step, tab.u.count, tab.roll.start, tab.roll.step,
-            tab.roll.count, tab.yaw.start, tab.yaw.step, tab.yaw.count, tab.u_nominal,
-            tab.jump_tol) for kappa, tab in self.tables.items()}
-        self._kappas = tuple(self._args)
+        self.table_curvatures = np.array(list(self.tables), dtype=float)
+        self.placement = self._placement()
+
+    def _placement(self) -> np.ndarray:
+        """The vector ``P_*`` of :func:`table_contacts_nb` (grid of this wheel's tables)."""
+        g = np.zeros(N_PLACEMENT)
+        g[P_SIDE], g[P_Y_RAIL], g[P_RADIUS] = self.sign, self.y_rail, self.nominal_radius
+        g[P_U_NOMINAL] = self.u_nominal
+        if self.table is not None:
+            tab = self.table
+            for base, grid in ((P_U0, tab.u), (P_R0, tab.roll), (P_Y0, tab.yaw)):
+                g[base], g[base + 1], g[base + 2] = grid.start, grid.step, grid.count
+            g[P_JUMP_TOL] = tab.jump_tol
+        return g
 
     @property
     def nominal_centre(self) -> tuple[float, float]:
@@ -294,19 +382,14 @@ class WheelOnRail:
         term alone leaves 4 % of that); outside the table the direct computation.  Returns
         fixed-size arrays over the three slots, see :class:`WheelContacts`.
         """
-        s = self.sign
         out = np.empty((K_SLOTS, NC))
-        kappas = self._kappas
-        if kappas:
-            kt = kappas[0]
-            if len(kappas) > 1:
-                kt = min(kappas, key=lambda k: abs(k - curvature))
-            t = self._args[kt]
-            if _lookup_to_track(
-                    t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9],
-                    s * (y_c - self.y_rail) - t[10], s * roll, s * yaw, t[11],
-                    z_c - self.nominal_radius, s, self.y_rail, curvature, kt, self._slots,
-                    out):
+        if self.tables:
+            j = nearest_curvature_nb(self.table_curvatures, float(curvature))
+            kt = float(self.table_curvatures[j])
+            # the one table as a stack of one (a view, no copy)
+            if table_contacts_nb(self.tables[kt].values[None], _ONE, self.table_curvatures[j:j + 1],
+                                 self.placement, float(y_c), float(z_c), float(roll),
+                                 float(yaw), float(curvature), self._slots, out):
                 return WheelContacts(out)
         return self.evaluate_direct(y_c, z_c, roll, yaw, curvature)
 
@@ -428,8 +511,8 @@ class Wheelset:
     """A rigid wheelset: two wheels on one axle, resting on both rails (direct computation).
 
     Parameters as for :class:`WheelOnRail` (without side and table).  The wheelset centre
-    is at (shift, z) with roll φ: the left wheel centre at (shift + d cos φ, z + d sin φ),
-    the right at (shift - d cos φ, z - d sin φ), d = the wheel offset.
+    is at (shift, z) with roll φ and yaw ψ: the wheel centres at (shift ± d cos φ cos ψ,
+    z ± d sin φ), d = the wheel offset (:meth:`centres`).
     """
 
     def __init__(self, wheel: Profile, rail: Profile, nominal_radius: float, gauge: float,
@@ -444,17 +527,24 @@ class Wheelset:
         self.offset = self.left.wheel_offset
         self.nominal_radius = float(nominal_radius)
 
-    def centres(self, shift: float, z: float, roll: float) -> tuple[tuple, tuple]:
+    def centres(self, shift: float, z: float, roll: float,
+                yaw: float = 0.0) -> tuple[tuple, tuple]:
+        """(y, z) [m] of the left and right wheel centres of the wheelset at (shift, z) with
+        roll φ and yaw ψ [rad]: the centre ± d a with the axle direction
+        a = (−sin ψ cos φ, cos ψ cos φ, sin φ) of :mod:`trambogie.contact` (Rz(ψ) Rx(φ) e_y),
+        i.e. y = shift ± d cos φ cos ψ, z ± d sin φ (the x offsets ∓ d sin ψ cos φ do not
+        matter on straight rails)."""
         d = self.offset
-        return ((shift + d * math.cos(roll), z + d * math.sin(roll)),
-                (shift - d * math.cos(roll), z - d * math.sin(roll)))
+        dy = d * math.cos(roll) * math.cos(yaw)
+        dz = d * math.sin(roll)
+        return (shift + dy, z + dz), (shift - dy, z - dz)
 
     def rest(self, shift: float, yaw: float = 0.0) -> tuple[float, float]:
         """Height z and roll φ [m, rad] at which the rigid wheelset touches both rails."""
         r0 = self.nominal_radius
 
         def gaps(phi: float) -> tuple[float, float]:
-            (yl, zl), (yr, zr) = self.centres(shift, r0, phi)
+            (yl, zl), (yr, zr) = self.centres(shift, r0, phi, yaw)
             return (self.left.min_gap(yl, zl, phi, yaw), self.right.min_gap(yr, zr, phi, yaw))
 
         def diff(phi: float) -> float:
@@ -472,7 +562,7 @@ class Wheelset:
                  max_gap: float = 1e-5) -> dict[str, object]:
         """Rest position and every contact point (gap <= max_gap) of both wheels."""
         z, phi = self.rest(shift, yaw)
-        (yl, zl), (yr, zr) = self.centres(shift, z, phi)
+        (yl, zl), (yr, zr) = self.centres(shift, z, phi, yaw)
         result = {"shift": shift, "z": z, "roll": phi, "yaw": yaw, "contacts": []}
         radii = {}
         for side, wheel, (yc, zc) in (("left", self.left, (yl, zl)),
@@ -488,7 +578,7 @@ class Wheelset:
     def slot_gaps_at_rest(self, shift: float, yaw: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Slot gaps (K,) [m] of the left and right wheel with the wheelset at rest."""
         z, phi = self.rest(shift, yaw)
-        (yl, zl), (yr, zr) = self.centres(shift, z, phi)
+        (yl, zl), (yr, zr) = self.centres(shift, z, phi, yaw)
         return (self.left.evaluate_direct(yl, zl, phi, yaw).gap.copy(),
                 self.right.evaluate_direct(yr, zr, phi, yaw).gap.copy())
 
