@@ -53,6 +53,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.signal import butter, sosfiltfilt
@@ -69,6 +70,12 @@ MIN_LOAD = 100.0  # N; below, the wheel counts as unloaded and Y/Q as undefined
 
 
 # ---- limits ---------------------------------------------------------------------------------
+@numba.vectorize(["float64(float64, float64)"], cache=True)
+def _nadal(flange_angle: float, mu: float) -> float:
+    tan = math.tan(flange_angle)
+    return (tan - mu) / (1.0 + mu * tan)
+
+
 def nadal_limit(flange_angle: ArrayLike, mu: ArrayLike) -> np.ndarray:
     """Nadal's limit (tan δ − μ)/(1 + μ tan δ) [-] for the flange angle δ [rad] and the
     friction coefficient μ [-] of the flange contact (module docstring)."""
@@ -78,8 +85,7 @@ def nadal_limit(flange_angle: ArrayLike, mu: ArrayLike) -> np.ndarray:
         raise ParameterError(f"nadal: friction coefficient {mu} must be >= 0")
     if np.any((delta <= 0) | (delta >= 0.5 * math.pi)):
         raise ParameterError(f"nadal: flange angle {delta} rad must be in (0, π/2)")
-    tan = np.tan(delta)
-    return (tan - mu) / (1.0 + mu * tan)
+    return np.asarray(_nadal(delta, mu))
 
 
 def weinstock_limit(flange_angle: ArrayLike, mu_flange: ArrayLike, mu_other: ArrayLike) -> np.ndarray:
@@ -156,13 +162,32 @@ def wheel_forces(force_track: ArrayLike, side: str) -> tuple[np.ndarray, np.ndar
     return -_side(side) * f[..., 1], f[..., 2]
 
 
+@numba.vectorize(["float64(float64, float64, float64)"], cache=True)
+def _quotient(Y: float, Q: float, min_load: float) -> float:
+    return Y / Q if Q >= min_load else math.nan
+
+
 def derailment_quotient(Y: ArrayLike, Q: ArrayLike, min_load: float = MIN_LOAD) -> np.ndarray:
     """Y/Q [-]; NaN where the wheel is unloaded (Q < ``min_load`` [N])."""
-    Y = np.asarray(Y, dtype=float)
-    Q = np.asarray(Q, dtype=float)
-    out = np.full(np.broadcast(Y, Q).shape, np.nan)
-    np.divide(Y, Q, out=out, where=Q >= min_load)
-    return out
+    return np.asarray(_quotient(np.asarray(Y, dtype=float), np.asarray(Q, dtype=float),
+                                float(min_load)))
+
+
+@numba.njit(cache=True)
+def _flange_angle_nb(delta, normal_force, min_angle: float, min_load: float) -> float:
+    """The largest contact angle among the contacts (K,) carrying at least min_load; NaN
+    below min_angle (no flange contact)."""
+    best = -math.inf
+    for k in range(delta.shape[0]):
+        if normal_force[k] >= min_load and delta[k] > best:
+            best = delta[k]
+    return best if best >= min_angle else math.nan
+
+
+@numba.njit(cache=True)
+def _flange_angles_nb(delta, normal_force, min_angle: float, min_load: float, out) -> None:
+    for i in range(delta.shape[0]):
+        out[i] = _flange_angle_nb(delta[i], normal_force[i], min_angle, min_load)
 
 
 def flange_angle(delta: ArrayLike, normal_force: ArrayLike, min_angle: float = MIN_FLANGE_ANGLE,
@@ -170,9 +195,41 @@ def flange_angle(delta: ArrayLike, normal_force: ArrayLike, min_angle: float = M
     """Flange angle [rad] per sample: the largest contact angle δ (..., K) among the contacts
     carrying at least ``min_load`` [N]; NaN when it is below ``min_angle`` (no flange contact)."""
     delta = np.asarray(delta, dtype=float)
-    loaded = np.asarray(normal_force, dtype=float) >= min_load
-    best = np.max(np.where(loaded, delta, -np.inf), axis=-1)
-    return np.where(best >= min_angle, best, np.nan)
+    nf = np.broadcast_to(np.asarray(normal_force, dtype=float), delta.shape)
+    k = delta.shape[-1]
+    out = np.empty(int(np.prod(delta.shape[:-1], dtype=np.int64)))
+    _flange_angles_nb(np.ascontiguousarray(delta.reshape(-1, k)),
+                      np.ascontiguousarray(nf.reshape(-1, k)), float(min_angle),
+                      float(min_load), out)
+    return out.reshape(delta.shape[:-1])
+
+
+# Columns of wheel_quantities_nb's output
+(WQ_Y, WQ_Q, WQ_YQ, WQ_FLANGE, WQ_NADAL) = range(5)
+
+
+@numba.njit(cache=True)
+def wheel_quantities_nb(force_track, delta, normal_force, sides, mu: float, min_angle: float,
+                        min_load: float, out) -> None:
+    """Y, Q, Y/Q, the flange angle and its Nadal limit of n wheels (compiled; the run guard
+    calls it every sample, :func:`wheel_series` over whole records).
+
+    force_track : (n, K, 3) force of the rail on each contact, track frame [N];
+    delta : (n, K) contact angles [rad]; normal_force : (n, K) [N]; sides : (n,) +1 left,
+    −1 right; mu : friction coefficient of Nadal's limit; out : (n, 5), columns ``WQ_*``.
+    """
+    for i in range(force_track.shape[0]):
+        fy = fz = 0.0
+        for k in range(force_track.shape[1]):
+            fy += force_track[i, k, 1]
+            fz += force_track[i, k, 2]
+        Y = -sides[i] * fy
+        Q = fz
+        flange = _flange_angle_nb(delta[i], normal_force[i], min_angle, min_load)
+        out[i, WQ_Y], out[i, WQ_Q] = Y, Q
+        out[i, WQ_YQ] = _quotient(Y, Q, min_load)
+        out[i, WQ_FLANGE] = flange
+        out[i, WQ_NADAL] = _nadal(flange, mu) if flange == flange else math.nan
 
 
 def track_shift_force(force_left_track: ArrayLike, force_right_track: ArrayLike) -> np.ndarray:
@@ -212,15 +269,28 @@ def wheel_series(normal_force: ArrayLike, creep_force: ArrayLike, normal: ArrayL
     psi = np.asarray(heading, dtype=float)[..., None]
     rho = np.asarray(roll, dtype=float)
     rho_k = rho[..., None] if rho.ndim else rho
-    per_contact = contact_forces_global(nf, creep_force, normal, psi)
-    force = to_track_frame(np.sum(per_contact, axis=-2), np.asarray(heading, dtype=float), rho)
-    Y, Q = wheel_forces(force, side)
+    per_contact = to_track_frame(contact_forces_global(nf, creep_force, normal, psi), psi, rho_k)
     delta = contact_angle(to_track_frame(normal, psi, rho_k), side)
-    flange = flange_angle(delta, nf, min_angle)
-    with np.errstate(invalid="ignore"):
-        nadal = np.where(np.isfinite(flange), nadal_limit(np.nan_to_num(flange, nan=0.5), mu),
-                         np.nan)
-    return WheelSeries(Y, Q, derailment_quotient(Y, Q), flange, nadal, force)
+    return wheel_series_track(per_contact, delta, nf, side, mu, min_angle)
+
+
+def wheel_series_track(force_track: ArrayLike, contact_angle: ArrayLike,
+                       normal_force: ArrayLike, side: str, mu: float,
+                       min_angle: float = MIN_FLANGE_ANGLE) -> WheelSeries:
+    """:func:`wheel_series` from the contacts' forces already in the track frame
+    (N, K, 3) [N], their contact angles (N, K) [rad] and normal forces (N, K) [N] (the
+    ``contact.<wheel>.force_track`` and ``contact_angle`` arrays of a detailed run)."""
+    ft = np.ascontiguousarray(force_track, dtype=float)
+    delta = np.ascontiguousarray(contact_angle, dtype=float)
+    nf = np.ascontiguousarray(normal_force, dtype=float)
+    if not (ft.ndim == 3 and ft.shape[2] == 3 and delta.shape == nf.shape == ft.shape[:2]):
+        raise ParameterError(f"safety: forces {ft.shape}, angles {delta.shape} and normal forces "
+                             f"{nf.shape} must be (N, K, 3), (N, K), (N, K)")
+    out = np.empty((ft.shape[0], 5))
+    wheel_quantities_nb(ft, delta, nf, np.full(ft.shape[0], _side(side)), float(mu),
+                        float(min_angle), MIN_LOAD, out)
+    return WheelSeries(out[:, WQ_Y], out[:, WQ_Q], out[:, WQ_YQ], out[:, WQ_FLANGE],
+                       out[:, WQ_NADAL], np.sum(ft, axis=1))
 
 
 # ---- flange climb ---------------------------------------------------------------------------

@@ -353,6 +353,14 @@ class RimContacts:
         detail, _, poses = self.evaluate(q, q_t)
         return detail, poses
 
+    def poses_at(self, q, q_t) -> np.ndarray:
+        """Poses (n, N_POSE) at the rim coordinates q, q_t: the last force evaluation's
+        (not a copy) when it was at this state, else evaluated."""
+        if (self._last_plain and kernel.same_nb(q, self._last_q)
+                and kernel.same_nb(q_t, self._last_qt)):
+            return self.poses
+        return self.evaluate(q, q_t)[2]
+
     def jacobian(self, q: np.ndarray, q_t: np.ndarray, f_ode2: float, f_ode2_t: float,
                  out: np.ndarray) -> None:
         """-f_ODE2 ∂Q/∂q - f_ODE2_t ∂Q/∂q̇ into ``out`` (Exudyn's ObjectGenericODE2 sign)."""

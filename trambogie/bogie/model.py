@@ -76,6 +76,7 @@ from trambogie.bogie.bodies import (
 )
 from trambogie.bogie.axle_kernel import FloatingFrameAxle
 from trambogie.bogie.compiled_forces import CompiledForces
+from trambogie.bogie.contact_kernel import W_Z
 from trambogie.bogie.contact_force import (
     CONTACT_SLOTS,
     RimContacts,
@@ -94,7 +95,8 @@ AXLES = ("leading", "trailing")
 SIDES = ("left", "right")
 WHEEL_NAMES = tuple(f"{a}_{s}" for a in AXLES for s in SIDES)
 TRACTION_MASS = 100.0  # kg; any value: all six coordinates are prescribed
-TRACTION_PATH_COORDINATES = (0, 1, 5)  # x, y, yaw follow the centre line; z, roll, pitch 0
+# x, y, yaw follow the centre line; z, roll, pitch 0 (all six on a canted or graded track)
+TRACTION_PATH_COORDINATES = (0, 1, 5)
 # The second Tait-Bryan angle of the rim contact connectors and of the axle nodes equals the
 # (negative) heading; it must stay clear of pi/2 (R = 25 m: about 32 m of curve).
 MAX_HEADING = 1.3  # rad
@@ -122,6 +124,13 @@ class Derailed(StopRun):
 
 class NonFinite(StopRun):
     status = "non_finite"
+
+
+class FlangeClimb(StopRun):
+    """A sample guard found Y/Q above the Nadal limit for longer than the criterion allows
+    (:mod:`trambogie.safety`); raised by the guard the runner installs."""
+
+    status = "flange_climb"
 
 
 @dataclass
@@ -153,16 +162,19 @@ class BogieModel:
     derailment_lift_threshold : lift of a rim centre above its static height [m] that stops
         the run as "derailed".
     initial_track_s : arc length of the bogie centre at t = 0 [m] (on the straight).
-    profiles : optional (wheel, rail) profiles for the contact geometry (default: the
-        built-in tram wheel on the grooved rail of :mod:`trambogie.contact`).
+    profiles : optional (wheel, rail) profiles for the contact geometry, or a dict
+        {"left": (wheel, rail), "right": (wheel, rail)} per side (default: the built-in
+        tram wheel on the grooved rail of :mod:`trambogie.contact`).
     solver : the solver settings (:class:`~.solver.SolverSettings`).
+    sample_guards : callables receiving every sample (the dict of :meth:`sample`) during
+        :meth:`run`; they may raise :class:`StopRun` (e.g. :class:`FlangeClimb`).
     """
 
     def __init__(self, params: BogieParams, track, speed: float, contact: ContactSettings,
                  step_size: float | None = None, integrator: str = "generalized_alpha",
                  spectral_radius: float = 0.8, derailment_lift_threshold: float = 0.01,
                  initial_track_s: float | None = None, profiles=None,
-                 solver: SolverSettings | None = None) -> None:
+                 solver: SolverSettings | None = None, sample_guards=()) -> None:
         if solver is None:
             if step_size is None:
                 raise ParameterError("model: give 'step_size' or 'solver'")
@@ -185,6 +197,7 @@ class BogieModel:
                                  f"initial_track_s = {s0} m is in the curve")
         self.initial_track_s = s0
         self.profiles = profiles
+        self.sample_guards = list(sample_guards)
         self.time = 0.0
         self.step = 0
         self.static_rim_height: dict[str, float] = {}
@@ -278,22 +291,43 @@ class BogieModel:
         ground_node = mbs.AddNode(eu.NodePointGround())
         g_marker = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
         self._traction_constraints = []
+        path = range(6) if self._canted else TRACTION_PATH_COORDINATES
         for coord in range(6):
             marker = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=node, coordinate=coord))
             obj = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[g_marker, marker]))
-            if coord in TRACTION_PATH_COORDINATES:
+            if coord in path:
                 self._traction_constraints.append(obj)
         self.h.traction_node = node
         self._set_traction(0.0)
 
     def _set_traction(self, t: float) -> None:
         """Constraint offsets of the traction body: its displacement along the centre line
-        at time ``t`` [s] (x and y from the start position, heading)."""
+        at time ``t`` [s] (x and y from the start position, heading); on a canted or graded
+        track all six, from the track frame (:meth:`traction_path`)."""
         s = self.initial_track_s + self.speed * t
-        x, y, psi = self.track.pose(s)
-        for obj, value in zip(self._traction_constraints, (x - self.initial_track_s, y, psi),
-                              strict=True):
+        for obj, value in zip(self._traction_constraints, self.traction_path(s), strict=True):
             self.mbs.SetObjectParameter(obj, "offset", value)
+
+    @property
+    def _canted(self) -> bool:
+        return self.track.cant is not None or self.track.gradient is not None
+
+    def traction_path(self, s: float) -> tuple[float, ...]:
+        """Offsets of the traction body's prescribed coordinates at arc length ``s`` [m]:
+        (x, y, yaw) of the centre line on a plane track; on a canted or graded track the
+        six of its pose in the track frame (:meth:`trambogie.track.Track.frame`) at the car
+        body's centre-of-gravity height above the (canted) track plane, the rotation as the
+        node's Tait-Bryan angles R = Rx(a) Ry(b) Rz(c)."""
+        if not self._canted:
+            x, y, psi = self.track.pose(s)
+            return x - self.initial_track_s, y, psi
+        origin, rot = self.track.frame(s)
+        h = self.params.carbody_cg_height
+        pos = origin + rot[:, 2] * h
+        a = float(np.arctan2(-rot[1, 2], rot[2, 2]))
+        b = float(np.arcsin(np.clip(rot[0, 2], -1.0, 1.0)))
+        c = float(np.arctan2(-rot[0, 1], rot[0, 0]))
+        return pos[0] - self.initial_track_s, pos[1], pos[2] - h, a, b, c
 
     def _build_axle(self, axle: str, x: float, sign: float) -> None:
         """Axlebridge at longitudinal position ``x`` with its primaries and two wheels."""
@@ -324,8 +358,9 @@ class BogieModel:
                                body_marker(mbs, wheel.hub, rotation=WHEEL_FRAME)],
                 stiffness=np.diag([0, 0, 0, 0, 0, 1e6]), damping=np.zeros((6, 6)),
                 activeConnector=False)))
-            h.contacts[name] = WheelContact(name, side, self.track, p, self.contact,
-                                            self.profiles)
+            pair = (self.profiles.get(side) if isinstance(self.profiles, dict)
+                    else self.profiles)
+            h.contacts[name] = WheelContact(name, side, self.track, p, self.contact, pair)
 
     # ---- solver settings ------------------------------------------------------------------
     def _settings(self, t_end: float) -> exu.SimulationSettings:
@@ -419,10 +454,17 @@ class BogieModel:
         mbs.systemData.SetODE2Coordinates_t(qt, configuration=exu.ConfigurationType.Current)
         self.time, self.step = 0.0, 0
         loads = {}
-        for name, smp in self.wheel_samples().items():
+        heights = self._rim_heights(*self._state())
+        for i, (name, smp) in enumerate(self.wheel_samples().items()):
             loads[name] = float(np.sum(smp.normal_force * smp.normal[:, 2]))
-            self.static_rim_height[name] = float(self._node_pose(self.h.wheels[name].rim_node)[0][2])
+            self.static_rim_height[name] = float(heights[i])
         return loads
+
+    def _rim_heights(self, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
+        """(n,) height [m] of each rim centre above its rail frame's origin plane (the top
+        of the rails; global z on a plane track), from the contact's poses."""
+        g = self.sampler._rim_gather
+        return self.h.rims.poses_at(q[g], qt[g])[:, W_Z]
 
     def _set_spin_locks(self, active: bool) -> None:
         for obj in self._spin_locks:
@@ -484,7 +526,10 @@ class BogieModel:
                                  f"the step size {self.step_size} s")
         mbs, sd = self.mbs, self.mbs.systemData
         stop: list[BaseException] = []
-        on_sample(self.sample())
+        first = self.sample()
+        for guard in self.sample_guards:
+            guard(first)
+        on_sample(first)
         next_sample = [self.time + output_period]
         tol = 1e-6 * self.step_size  # float slack of the solver's time
 
@@ -498,7 +543,10 @@ class BogieModel:
                     return True
                 while next_sample[0] <= t + tol:
                     next_sample[0] += output_period
-                on_sample(self.sampler.sample(q, qt))
+                sample = self.sampler.sample(q, qt)
+                for guard in self.sample_guards:
+                    guard(sample)
+                on_sample(sample)
                 if on_progress is not None:
                     on_progress(t)
             except BaseException as exc:  # noqa: BLE001 - re-raised after the solver returns
@@ -561,8 +609,12 @@ class BogieModel:
             self._rim_height = {name: (self.mbs.GetNodeODE2Index(w.rim_node) + 2,
                                        self.mbs.GetNode(w.rim_node)["referenceCoordinates"][2])
                                 for name, w in self.h.wheels.items()}
-        for name, (index, z_ref) in self._rim_height.items():
-            lift = z_ref + q[index] - self.static_rim_height.get(name, self.params.wheel_radius)
+        # on a plane track without irregularities the rail frame's height is global z
+        plane = self.track.geometry_table[0] == 0.0
+        heights = None if plane else self._rim_heights(q, qt)
+        for i, (name, (index, z_ref)) in enumerate(self._rim_height.items()):
+            z = z_ref + q[index] if plane else heights[i]
+            lift = z - self.static_rim_height.get(name, self.params.wheel_radius)
             if lift > self.derailment_lift_threshold:
                 raise Derailed(message=f"wheel {name} lifted {lift * 1e3:.5g} mm above its static "
                                f"height (threshold {self.derailment_lift_threshold * 1e3:.5g} mm) "
@@ -670,5 +722,6 @@ def _first_line(exc: BaseException) -> str:
     return text.splitlines()[0] if text else type(exc).__name__
 
 
-__all__ = ["BogieModel", "StopRun", "SolverDiverged", "Derailed", "NonFinite", "WHEEL_NAMES",
+__all__ = ["BogieModel", "StopRun", "SolverDiverged", "Derailed", "NonFinite", "FlangeClimb",
+           "WHEEL_NAMES",
            "CONTACT_SLOTS", "GRAVITY", "IDENTITY"]

@@ -23,10 +23,12 @@ from numba import njit
 
 from trambogie.bogie import contact_kernel as ck
 from trambogie.bogie.axle_kernel import rotation_and_g_nb
+from trambogie.contact.geometry import K_SLOTS
 from trambogie.track import project_nb
 
 CONTACT_KEYS = ("active", "normal_force", "creepage", "creep_force", "position", "normal",
-                "lateral_position_rail")
+                "lateral_position_rail", "semi_axes", "contact_angle", "force_track")
+WHEEL_KEYS = ("spin_angle", "rolling_speed", "track_s")
 
 @njit(cache=True)
 def node_poses_nb(q, index, reference, frames):
@@ -120,6 +122,11 @@ class StateSampler:
         self._rims = rims
         rim_index = np.array([mbs.GetNodeODE2Index(h.wheels[w].rim_node) for w in h.contacts])
         self._rim_gather = (rim_index[:, None] + np.arange(ck.RIM_COORDINATES)).ravel()
+        # the rims' spin: the third Tait-Bryan angle of the wheel frame, unwrapped
+        self._spin_index = rim_index + 5
+        self._spin_reference = np.array([mbs.GetNode(h.wheels[w].rim_node)["referenceCoordinates"][5]
+                                         for w in h.contacts], dtype=float)
+        self.last_detail = np.zeros((len(h.contacts), K_SLOTS, ck.N_DETAIL))
         self._wheels = list(h.contacts)
         self._inner = self._wheels.index(f"leading_{model.track.inner_side}")
         self._seg = model.track.segment_table
@@ -128,6 +135,7 @@ class StateSampler:
         self._body_keys = [(f"body.{b}.position", f"body.{b}.rotation") for b in self.body_names]
         self._contact_keys = [tuple(f"contact.{w}.{key}" for key in CONTACT_KEYS)
                               for w in self._wheels]
+        self._wheel_keys = [tuple(f"wheel.{w}.{key}" for key in WHEEL_KEYS) for w in self._wheels]
         self._axles = [(self._line[a], self._cross[a]) for a in self._line]
         self._axle_keys = [(f"aoa.{a}", f"axle.{a}.centreline", f"axle.{a}.bending")
                            for a in self._line]
@@ -149,17 +157,62 @@ class StateSampler:
             out[rot_key] = rot[k]
         g = self._rim_gather
         detail, poses = self._rims.details(q[g], qt[g])
+        self.last_detail = detail  # for sample guards (the flange-climb criterion)
         # one array per quantity for all wheels, then a view per wheel
         columns = (detail[:, :, ck.D_ACTIVE] > 0.5, detail[:, :, ck.D_N],
                    detail[:, :, ck.D_XI:ck.D_PHI + 1], detail[:, :, ck.D_FX:ck.D_MZ + 1],
                    detail[:, :, ck.D_PX:ck.D_PZ + 1], detail[:, :, ck.D_NX:ck.D_NZ + 1],
-                   detail[:, :, ck.D_URAIL])
+                   detail[:, :, ck.D_URAIL], detail[:, :, ck.D_SEMI_A:ck.D_SEMI_B + 1],
+                   detail[:, :, ck.D_ANGLE], detail[:, :, ck.D_FTX:ck.D_FTZ + 1])
+        wheel = (q[self._spin_index] + self._spin_reference, poses[:, ck.W_SPEED],
+                 poses[:, ck.W_S])
         for i, keys in enumerate(self._contact_keys):
             for key, column in zip(keys, columns, strict=True):
                 out[key] = column[i]
+        for i, keys in enumerate(self._wheel_keys):
+            for key, column in zip(keys, wheel, strict=True):
+                out[key] = float(column[i])
         for (line, cross), keys in zip(self._axles, self._axle_keys, strict=True):
             out[keys[0]], out[keys[2]] = axle_outputs_nb(pos, cross, self._seg)
             out[keys[1]] = pos[line]
         inner = detail[self._inner, 0]
         out["yRc_dot"] = float(inner[ck.D_VLAT]) if inner[ck.D_ACTIVE] > 0.5 else 0.0
         return out
+
+
+class FlangeClimbGuard:
+    """Sample guard of a run: the flange-climb criterion of :mod:`trambogie.safety` (Y/Q of
+    a wheel above its Nadal limit over ``distance`` of travel) on every sample, raising
+    :class:`~.model.FlangeClimb` with the criterion's message.
+
+    Parameters
+    ----------
+    model : the :class:`~.model.BogieModel` (its sampler's last contact rows are read).
+    mu : friction coefficient of Nadal's limit [-].
+    min_angle : contact angle [rad] above which a contact is a flange contact.
+    distance : travel [m] above the limit that counts as climbing.
+    """
+
+    def __init__(self, model, mu: float, min_angle: float, distance: float) -> None:
+        from trambogie.safety import FlangeClimbDetector
+
+        self.model = model
+        self.wheels = list(model.h.contacts)
+        self.sides = np.array([c.sign for c in model.h.contacts.values()])
+        self.mu, self.min_angle = float(mu), float(min_angle)
+        self.detector = FlangeClimbDetector(self.wheels, distance)
+        self._out = np.empty((len(self.wheels), 5))
+
+    def __call__(self, sample: dict) -> None:
+        from trambogie.bogie.model import FlangeClimb
+        from trambogie.safety import MIN_LOAD, WQ_NADAL, WQ_YQ, wheel_quantities_nb
+
+        d = self.model.sampler.last_detail
+        out = self._out
+        wheel_quantities_nb(d[:, :, ck.D_FTX:ck.D_FTZ + 1], d[:, :, ck.D_ANGLE], d[:, :, ck.D_N],
+                            self.sides, self.mu, self.min_angle, MIN_LOAD, out)
+        climb = self.detector.update(float(sample["t"]), float(sample["track_s"]),
+                                     dict(zip(self.wheels, out[:, WQ_YQ], strict=True)),
+                                     dict(zip(self.wheels, out[:, WQ_NADAL], strict=True)))
+        if climb is not None:
+            raise FlangeClimb(message=climb.message)

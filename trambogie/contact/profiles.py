@@ -556,3 +556,28 @@ def grooved_rail() -> Profile:
     """Built-in generic grooved rail resembling 60R1/Ri60N, see GROOVED_RAIL_VERTICES_MM."""
     return _built(GROOVED_RAIL_VERTICES_MM, GROOVED_RAIL_RADII_MM, "rail",
                   "generic grooved rail (60R1-like)", None)
+
+
+BUILTIN_PROFILES = {"builtin:tram-wheel": tram_wheel, "builtin:grooved-rail": grooved_rail}
+
+
+def load_profile(spec: str | Path, kind: Kind, base: Path | None = None,
+                 smoothing: float = 0.0, z_down: bool = False,
+                 mirror_y: bool = False) -> Profile:
+    """A profile named in a scenario or on the command line: a built-in
+    (:data:`BUILTIN_PROFILES`), a SIMPACK file, a y-z text file (millimetres, profile frame
+    unless ``z_down`` / ``mirror_y``) or a shipped profile's name; relative paths against
+    ``base``.  ``kind`` ("wheel" or "rail") is checked."""
+    name = str(spec)
+    if name in BUILTIN_PROFILES:
+        prof = BUILTIN_PROFILES[name]()
+        if prof.kind != kind:
+            raise ParameterError(f"{name} is a {prof.kind} profile, not a {kind} profile")
+        return prof
+    if name.startswith("builtin:"):
+        raise ParameterError(f"{name}: no such built-in profile (built-ins: "
+                             f"{', '.join(BUILTIN_PROFILES)})")
+    path = resources.find("profiles", name, base)
+    if path.suffix.lower() in (".prw", ".prr"):
+        return read_profile(path, kind, smoothing=smoothing)
+    return read_profile(path, kind, smoothing=smoothing, z_down=z_down, mirror_y=mirror_y)

@@ -46,11 +46,14 @@ Sign conventions of the track (left/right, inner/outer, curvature) are those of
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
+
+import numpy as np
 
 from trambogie import resources
 from trambogie.params import (
@@ -94,6 +97,107 @@ class ScenarioParams:
         "track", "m", "length of the clothoid before the curve (0: none)", "nonnegative",
         default=0.0)
     gauge: float = param("track", "m", "track gauge", "positive", default=STANDARD_GAUGE)
+    cant: float = param(
+        "track", "m", "cant (superelevation) of the circular curve: the outer rail's height over "
+        "the inner one, over rail_centre_distance; runs out linearly along the clothoid",
+        "nonnegative", default=0.0, bounds=(0.0, 0.2))
+    cant_run_out: float = param(
+        "track", "m", "length of the linear cant ramp ending at the curve start, for a curve "
+        "without clothoid (with one the run-out is the clothoid)", "nonnegative", default=0.0)
+    cant_pivot: Literal["inner", "centre"] = param(
+        "track", "-", "the canted plane turns about the inner rail or the centre line",
+        default="inner")
+    rail_centre_distance: float = param(
+        "track", "m", "distance of the rails' centres over which cant is measured (EN 13803: "
+        "1.5 m for standard gauge)", "positive", default=1.5, bounds=(0.5, 2.5))
+    gradient: float = param(
+        "track", "-", "longitudinal gradient after the vertical curve (rising in the running "
+        "direction > 0; 0.04 = 40 per mille)", default=0.0, bounds=(-0.1, 0.1))
+    gradient_start: float = param(
+        "track", "m", "arc length from the curve entry to the middle of the vertical curve into "
+        "the gradient (negative: before the entry)", default=0.0)
+    vertical_curve_radius: float = param(
+        "track", "m", "radius of the parabolic vertical curve into the gradient", "positive",
+        default=1000.0, bounds=(10.0, 1e6))
+    # [irregularities]
+    irregularity_file: str = param(
+        "irregularities", "-", "track survey (CSV or Parquet: s, alignment, level, cross_level, "
+        "gauge), relative to the scenario file; '' for none", default="")
+    irregularity_unit: Literal["m", "mm"] = param(
+        "irregularities", "-", "unit of the survey's four channels (s is in metres)",
+        default="m")
+    spectrum: str = param(
+        "irregularities", "-", "generate the irregularities from this PSD instead: 'erri-low', "
+        "'erri-high', 'fra-1' ... 'fra-6' (trambogie/irregularities.py); '' for none",
+        default="")
+    seed: int = param("irregularities", "-", "seed of the generated irregularities (same seed, "
+                      "same track)", default=0)
+    wavelength_min: float = param(
+        "irregularities", "m", "shortest generated wavelength", "positive", default=3.0)
+    wavelength_max: float = param(
+        "irregularities", "m", "longest generated wavelength", "positive", default=150.0)
+    irregularity_step: float = param(
+        "irregularities", "m", "sample spacing of the generated irregularities (0: "
+        "wavelength_min / 10)", "nonnegative", default=0.0)
+    channels: tuple[str, ...] = param(
+        "irregularities", "-", "channels applied: alignment, level, cross_level, gauge",
+        default=("alignment", "level", "cross_level", "gauge"))
+    irregularity_scale: float = param(
+        "irregularities", "-", "factor on every channel", "nonnegative", default=1.0)
+    fade_in: float = param(
+        "irregularities", "m", "the irregularities rise over this length (raised cosine) after "
+        "the leading axle's start, so the run starts on the design track", "nonnegative",
+        default=5.0)
+    # [profiles]
+    wheel_profile: str = param(
+        "profiles", "-", "wheel profile of both wheels: SIMPACK .prw or a y-z text file (mm, "
+        "profile frame) relative to the scenario file, a shipped profile name or "
+        "'builtin:tram-wheel'", default="builtin:tram-wheel")
+    rail_profile: str = param(
+        "profiles", "-", "rail profile of both rails (.prr, y-z text, shipped name or "
+        "'builtin:grooved-rail')", default="builtin:grooved-rail")
+    wheel_profile_left: str = param("profiles", "-", "left wheels' profile ('': wheel_profile)",
+                                    default="")
+    wheel_profile_right: str = param("profiles", "-", "right wheels' profile ('': wheel_profile)",
+                                     default="")
+    rail_profile_left: str = param("profiles", "-", "left rail's profile ('': rail_profile)",
+                                   default="")
+    rail_profile_right: str = param("profiles", "-", "right rail's profile ('': rail_profile)",
+                                    default="")
+    profile_smoothing: float = param(
+        "profiles", "m^3", "smoothing-spline lambda of profiles read from files (0: "
+        "interpolating)", "nonnegative", default=0.0)
+    text_z_down: bool = param("profiles", "-", "y-z text profiles have z pointing down",
+                              default=False)
+    text_mirror_y: bool = param("profiles", "-", "y-z text profiles have y pointing to the "
+                                "track centre", default=False)
+    # [assessment]
+    flange_climb_guard: bool = param(
+        "assessment", "-", "stop the run as 'flange_climb' when Y/Q of a wheel stays above its "
+        "Nadal limit over flange_climb_distance of travel", default=True)
+    flange_climb_distance: float = param(
+        "assessment", "m", "travel above the Nadal limit that counts as flange climbing "
+        "(EN 14363: the 2 m of (Y/Q)_2m)", "positive", default=2.0)
+    nadal_friction: float = param(
+        "assessment", "-", "friction coefficient of Nadal's limit (0: mu0 of [contact], the "
+        "conservative choice with falling friction)", "nonnegative", default=0.0,
+        bounds=(0.0, 1.0))
+    min_flange_angle: float = param(
+        "assessment", "rad", "contact angle above which a contact counts as flange contact "
+        "(Nadal applies)", "positive", default=0.5235987755982988, bounds=(0.1, 1.5))
+    wear_law: Literal["usfd", "archard"] = param(
+        "assessment", "-", "wear law of the rim wear (trambogie/wear.py): USFD T-gamma/A or "
+        "Archard with Jendel's map", default="usfd")
+    wheel_hardness: float = param(
+        "assessment", "Pa", "wheel steel hardness for Archard's law", "positive",
+        default=2.8e9, bounds=(1e8, 1e10))
+    polygon_passes: int = param(
+        "assessment", "-", "repeated passes of the curve for the rim's polygon (random wheel "
+        "angle at the curve entry each)", default=100)
+    polygon_seed: int = param("assessment", "-", "seed of the passes' random wheel angles",
+                              default=0)
+    polygon_bins: int = param("assessment", "-", "circumferential bins of the rim wear",
+                              default=720)
     # [solver]
     t_end: float = param("solver", "s", "simulated duration", "positive")
     accuracy: Literal["fast", "reference"] = param(
@@ -184,6 +288,44 @@ class ScenarioParams:
         turn = (self.curve_length + 0.5 * self.transition_length) / self.radius
         if turn >= 2.0 * math.pi:
             fail("curve_length", f"m turns {turn:.2f} rad, a full circle or more")
+        self._validate_track_extras(fail)
+        self._validate_assessment(fail)
+
+    def _validate_track_extras(self, fail) -> None:
+        """Cant, irregularity and profile keys that check each other."""
+        if self.cant > 0 and self.transition_length == 0 and self.cant_run_out == 0:
+            fail("cant_run_out", "m: a cant on a curve without clothoid needs a run-out "
+                 "length > 0 (the ramp ending at the curve start)")
+        if self.transition_length > 0 and self.cant_run_out > 0:
+            fail("cant_run_out", f"m: the curve has a clothoid ({self.transition_length:g} m), "
+                 "along which the cant runs out; set cant_run_out = 0")
+        if 2.0 * self.cant >= self.rail_centre_distance:
+            fail("cant", f"m must be below half the rail_centre_distance "
+                 f"{self.rail_centre_distance:g} m")
+        if self.irregularity_file and self.spectrum:
+            fail("spectrum", f"and irregularity_file = {self.irregularity_file!r} are both set; "
+                 "give one source of irregularities")
+        from trambogie.irregularities import CHANNELS, SPECTRA
+        if self.spectrum and self.spectrum not in SPECTRA:
+            fail("spectrum", f"is not a known spectrum ({', '.join(SPECTRA)})")
+        if not self.wavelength_min < self.wavelength_max:
+            fail("wavelength_max", f"m must exceed wavelength_min = {self.wavelength_min:g} m")
+        if self.irregularity_step > 0.5 * self.wavelength_min:
+            fail("irregularity_step", f"m must be at most wavelength_min / 2 = "
+                 f"{0.5 * self.wavelength_min:g} m (Nyquist)")
+        unknown = [c for c in self.channels if c not in CHANNELS]
+        if unknown or not self.channels:
+            fail("channels", f"must name some of {', '.join(CHANNELS)}")
+        if self.seed < 0:
+            fail("seed", "must be >= 0")
+
+    def _validate_assessment(self, fail) -> None:
+        if not 1 <= self.polygon_passes <= 100_000:
+            fail("polygon_passes", "must be in 1 .. 100000")
+        if self.polygon_seed < 0:
+            fail("polygon_seed", "must be >= 0")
+        if not (8 <= self.polygon_bins <= 100_000 and self.polygon_bins % 2 == 0):
+            fail("polygon_bins", "must be an even number in 8 .. 100000")
 
 
 @dataclass(frozen=True)
@@ -226,9 +368,14 @@ class Scenario:
         return s.speed * s.curve_entry_time + self.leading_axle_start
 
     def track(self) -> Track:
-        """The scenario's :class:`~trambogie.track.Track`."""
+        """The scenario's :class:`~trambogie.track.Track`, with its cant, gradient and
+        irregularities (made once)."""
+        return self._track
+
+    @functools.cached_property
+    def _track(self) -> Track:
         s = self.settings
-        return Track(
+        base = Track(
             straight_length=self.straight_length,
             radius=s.radius,
             curve_length=s.curve_length,
@@ -236,6 +383,96 @@ class Scenario:
             transition_length=s.transition_length,
             gauge=s.gauge,
         )
+        cant = gradient = None
+        if s.cant > 0:
+            from trambogie.track_cant import Cant
+            cant = Cant.for_track(base, s.cant, s.cant_run_out or None, s.rail_centre_distance,
+                                  s.cant_pivot)
+        if s.gradient != 0:
+            gradient = self._gradient(base)
+        irregular = self._irregularities(base)
+        if cant is None and gradient is None and irregular is None:
+            return base
+        return dataclasses.replace(base, cant=cant, gradient=gradient, irregularities=irregular)
+
+    def _gradient(self, track: Track):
+        """The gradient profile: level, then a parabolic vertical curve into ``gradient``
+        centred ``gradient_start`` after the curve entry."""
+        from trambogie.track_cant import Gradient
+        s = self.settings
+        centre = track.curve_entry + s.gradient_start
+        start = centre - 0.5 * s.vertical_curve_radius * abs(s.gradient)
+        if start < self.leading_axle_start:
+            raise ParameterError(
+                f"{self.path}: parameter 'gradient_start' = {s.gradient_start!r} m: the vertical "
+                f"curve would begin at s = {start:.3f} m, before the leading axle's start "
+                f"{self.leading_axle_start:.3f} m (the vehicle is assembled on level track); "
+                "move it later or reduce vertical_curve_radius")
+        return Gradient.with_vertical_curves(0.0, [0.0, s.gradient], [centre],
+                                             s.vertical_curve_radius)
+
+    @property
+    def wheel_travel(self) -> tuple[float, float]:
+        """Arc lengths [m] from the trailing axle's start to the leading axle's position at
+        t_end: the stretch every wheel sees."""
+        s = self.settings
+        return (self.leading_axle_start - float(self.model.wheelbase),
+                self.leading_axle_start + s.speed * s.t_end)
+
+    def _irregularities(self, track: Track):
+        """The irregularities of ``[irregularities]`` (file or generated), channels kept,
+        scaled and faded in; None without a source."""
+        from trambogie import irregularities as ir
+        s = self.settings
+        if not (s.irregularity_file or s.spectrum):
+            return None
+        lo, hi = self.wheel_travel
+        if s.irregularity_file:
+            path = resources.locate("scenarios", s.irregularity_file, self.path.resolve().parent)
+            try:
+                irr = ir.read_irregularities(path, s.irregularity_unit)
+                irr.require_covers(lo, hi, "the run's wheels")
+            except ParameterError as exc:
+                raise ParameterError(f"{self.path}: parameter 'irregularity_file' = "
+                                     f"{s.irregularity_file!r}: {exc}") from None
+        else:
+            irr = ir.generate(s.spectrum, max(hi + 5.0, s.wavelength_max), s.seed,
+                              ds=s.irregularity_step or None,
+                              band=(s.wavelength_min, s.wavelength_max))
+        keep = np.array([[1.0 if c in s.channels else 0.0] for c in ir.CHANNELS])
+        if not np.all(keep):
+            irr = ir.Irregularities(irr.s0, irr.ds, irr.values * keep,
+                                    f"{irr.source}, channels {', '.join(s.channels)}",
+                                    irr.periodic)
+        if s.irregularity_scale != 1.0:
+            irr = irr.scaled(s.irregularity_scale)
+        return irr.faded_in(self.leading_axle_start, s.fade_in) if s.fade_in > 0 else irr
+
+    def profiles(self) -> dict[str, tuple[Any, Any]]:
+        """{side: (wheel profile, rail profile)} of ``[profiles]``, read once."""
+        return self._profiles
+
+    @functools.cached_property
+    def _profiles(self) -> dict[str, tuple[Any, Any]]:
+        from trambogie.contact.profiles import load_profile
+        s = self.settings
+        base = self.path.resolve().parent
+        cache: dict[tuple[str, str], Any] = {}
+
+        def read(key: str, kind: str):
+            name = getattr(s, key) or getattr(s, f"{kind}_profile")
+            if (name, kind) not in cache:
+                try:
+                    cache[(name, kind)] = load_profile(name, kind, base, s.profile_smoothing,
+                                                       s.text_z_down, s.text_mirror_y)
+                except ParameterError as exc:
+                    used = key if getattr(s, key) else f"{kind}_profile"
+                    raise ParameterError(f"{self.path}: parameter {used!r} = {name!r}: "
+                                         f"{exc}") from None
+            return cache[(name, kind)]
+
+        return {side: (read(f"wheel_profile_{side}", "wheel"), read(f"rail_profile_{side}", "rail"))
+                for side in ("left", "right")}
 
     def resolved(self) -> dict[str, Any]:
         """Nested {table: {key: value}} of the scenario with defaults and overrides applied
@@ -260,6 +497,9 @@ class Scenario:
             "leading_axle_start_s": self.leading_axle_start,
             "curve_entry_s": trk.curve_entry,
             "curve_entry_time_s": self.settings.curve_entry_time,
+            "cant": self.settings.cant,
+            "gradient": self.settings.gradient,
+            "irregularities": None if trk.irregularities is None else trk.irregularities.source,
         }
 
 
@@ -461,6 +701,22 @@ def _model_overrides(items: tuple[str, ...], model_cls: type,
 
 
 MAX_EXTENDS = 8
+# (table, key) of file names in a scenario, relative to the file that sets them
+FILE_KEYS = (("irregularities", "irregularity_file"),) + tuple(
+    ("profiles", f"{kind}_profile{side}") for kind in ("wheel", "rail")
+    for side in ("", "_left", "_right"))
+
+
+def _absolute_files(data: dict[str, Any], base: Path) -> None:
+    """Make the relative file names of FILE_KEYS in a base scenario's data absolute against
+    its directory (a variant elsewhere inherits them), where such a file exists."""
+    for table, key in FILE_KEYS:
+        body = data.get(table)
+        value = body.get(key) if isinstance(body, dict) else None
+        if isinstance(value, str) and value and not value.startswith("builtin:"):
+            candidate = base / value
+            if candidate.exists():
+                body[key] = str(candidate.resolve())
 
 
 def _read_scenario_data(path: Path, chain: tuple[Path, ...],
@@ -478,6 +734,8 @@ def _read_scenario_data(path: Path, chain: tuple[Path, ...],
             and isinstance(model_table.get("model"), str)):
         model_table["model"] = str(resources.locate("models", model_table["model"],
                                                     path.resolve().parent).resolve())
+    if absolute_model:
+        _absolute_files(data, path.resolve().parent)
     parent = data.pop("extends", None)
     if parent is None:
         return data, str(path)

@@ -359,3 +359,242 @@ def run_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
             out.update(values)
     out["metric_notes"] = notes
     return out
+
+
+# ---- safety, wear, energy and the polygon (issue 14) -------------------------------------
+WHEEL_SERIES = ("Y", "Q", "yq", "flange_angle", "nadal", "tgamma")
+POLYGON_MAX_ORDER = 100  # orders reported in summary.json (eq. (24) gives ~36 at 4 m/s)
+
+
+@dataclass(frozen=True)
+class AssessmentSettings:
+    """Settings of the safety and wear figures (``[assessment]`` of a scenario)."""
+
+    mu: float  # friction coefficient of Nadal's limit
+    min_flange_angle: float = 0.5235987755982988
+    flange_climb_distance: float = 2.0
+    wear_law: str = "usfd"
+    wheel_hardness: float = 2.8e9
+    polygon_passes: int = 100
+    polygon_seed: int = 0
+    polygon_bins: int = 720
+
+    @classmethod
+    def from_scenario(cls, settings: Any, contact: Any) -> AssessmentSettings:
+        return cls(settings.nadal_friction or contact.mu0, settings.min_flange_angle,
+                   settings.flange_climb_distance, settings.wear_law, settings.wheel_hardness,
+                   settings.polygon_passes, settings.polygon_seed, settings.polygon_bins)
+
+
+def _wheels(data: Mapping[str, np.ndarray]) -> list[str]:
+    return [str(w) for w in data.get("wheel_names", [])
+            if f"contact.{w}.force_track" in data]
+
+
+def _side(wheel: str) -> str:
+    return "left" if wheel.endswith("left") else "right"
+
+
+def assessment_series(data: Mapping[str, np.ndarray], a: AssessmentSettings) -> dict[str, np.ndarray]:
+    """Derived time series of a detailed run (docs/results-format.md): per wheel Y, Q, Y/Q,
+    the flange angle and its Nadal limit (:func:`trambogie.safety.wheel_series_track`), the
+    wear number Tγ per contact and per wheel (:func:`trambogie.wear.wear_number`); per
+    wheelset the guiding force ΣY (:func:`trambogie.safety.track_shift_force`)."""
+    from trambogie import safety, wear
+
+    out: dict[str, np.ndarray] = {}
+    forces = {}
+    for w in _wheels(data):
+        ws = safety.wheel_series_track(data[f"contact.{w}.force_track"],
+                                       data[f"contact.{w}.contact_angle"],
+                                       data[f"contact.{w}.normal_force"], _side(w), a.mu,
+                                       a.min_flange_angle)
+        tg = wear.wear_number(data[f"contact.{w}.creep_force"], data[f"contact.{w}.creepage"])
+        tg = np.where(np.asarray(data[f"contact.{w}.active"], bool), tg, 0.0)
+        for key, value in (("Y", ws.Y), ("Q", ws.Q), ("yq", ws.yq),
+                           ("flange_angle", ws.flange_angle), ("nadal", ws.nadal),
+                           ("tgamma", np.sum(tg, axis=1))):
+            out[f"wheel.{w}.{key}"] = value
+        out[f"contact.{w}.tgamma"] = tg
+        forces[w] = ws.force_track
+    for axle in ("leading", "trailing"):
+        left, right = f"{axle}_left", f"{axle}_right"
+        if left in forces and right in forces:
+            out[f"axle.{axle}.guiding_force"] = safety.track_shift_force(forces[left],
+                                                                         forces[right])
+    return out
+
+
+def _last(t: np.ndarray, a: AnalysisSettings) -> np.ndarray:
+    return _window(t, float(t[-1]) - a.steady_window, float(t[-1]))
+
+
+def _finite_stat(values: np.ndarray, reduce) -> float | None:
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return float(reduce(v)) if v.size else None
+
+
+def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.ndarray],
+                       inner: str, outer: str, a: AnalysisSettings,
+                       s: AssessmentSettings, section: tuple[float, float] | None) -> dict:
+    """Summary figures of the safety and wear quantities (docs/results-format.md):
+
+    per wheel over the record and the last window: Y (max, mean), Q (mean), Y/Q (max,
+    mean), the Nadal limit met in flange contact (min, mean), the flange angle (mean), Tγ
+    (mean per contact and wheel); per wheelset the guiding force ΣY (max |ΣY|, mean over
+    the last window); the flange-climb stretches of the criterion (post-processed); the
+    EN 14363-style figures over ``section`` (track s, e.g. the circular curve).
+    """
+    from trambogie import safety
+
+    t = np.asarray(data["t"], float)
+    last = _last(t, a)
+    wheels: dict[str, dict] = {}
+    for w in _wheels(data):
+        g = {k: np.asarray(series[f"wheel.{w}.{k}"]) for k in WHEEL_SERIES}
+        tg_slot = np.asarray(series[f"contact.{w}.tgamma"])
+        wheels[w] = {
+            "Y_max_N": _finite_stat(g["Y"], np.max),
+            "Y_mean_last_window_N": _finite_stat(g["Y"][last], np.mean),
+            "Q_mean_last_window_N": _finite_stat(g["Q"][last], np.mean),
+            "yq_max": _finite_stat(g["yq"], np.max),
+            "yq_mean_last_window": _finite_stat(g["yq"][last], np.mean),
+            "nadal_min": _finite_stat(g["nadal"], np.min),
+            "nadal_mean_last_window": _finite_stat(g["nadal"][last], np.mean),
+            "flange_angle_mean_last_window_rad": _finite_stat(g["flange_angle"][last], np.mean),
+            "flange_contact_fraction_last_window": float(np.mean(np.isfinite(
+                g["flange_angle"][last]))),
+            "tgamma_mean_last_window_N": _finite_stat(g["tgamma"][last], np.mean),
+            "tgamma_per_contact_mean_last_window_N": [float(np.mean(tg_slot[last, k]))
+                                                       for k in range(tg_slot.shape[1])],
+        }
+    axles = {}
+    for axle in ("leading", "trailing"):
+        key = f"axle.{axle}.guiding_force"
+        if key in series:
+            sy = np.asarray(series[key])
+            axles[axle] = {"guiding_force_max_abs_N": float(np.max(np.abs(sy))),
+                           "guiding_force_mean_last_window_N": float(np.mean(sy[last]))}
+    s_track = np.asarray(data["track_s"], float)
+    episodes = safety.flange_climb_episodes(
+        t, s_track, {w: series[f"wheel.{w}.yq"] for w in wheels},
+        {w: series[f"wheel.{w}.nadal"] for w in wheels}, s.flange_climb_distance)
+    out = {"wheels": wheels, "axles": axles, "nadal_friction": s.mu,
+           "flange_climb": [e.as_dict() for e in episodes if e.flagged],
+           "yq_above_nadal_stretches": len(episodes),
+           "longest_stretch_above_nadal_m": max((e.distance for e in episodes), default=0.0)}
+    if section is not None:
+        try:
+            ws = {w: safety.wheel_series_track(data[f"contact.{w}.force_track"],
+                                               data[f"contact.{w}.contact_angle"],
+                                               data[f"contact.{w}.normal_force"], _side(w), s.mu,
+                                               s.min_flange_angle) for w in wheels}
+            q0 = float(np.mean([np.mean(ws[w].Q[:max(2, int(0.05 * t.size))]) for w in ws]))
+            out["en14363"] = safety.assessment(
+                t, s_track, ws, {ax: (f"{ax}_left", f"{ax}_right") for ax in axles}, q0,
+                section=section)
+        except ParameterError as exc:
+            out["en14363"] = None
+            out["en14363_note"] = str(exc)
+    return out
+
+
+def cycle_energy_metrics(data: Mapping[str, np.ndarray], inner: str, frequency: float | None,
+                         self_excited: bool | None, a: AnalysisSettings,
+                         minimal_params: Any = None) -> dict:
+    """The energy of the inner leading tread contact over one vibration period
+    (:func:`trambogie.wear.cycle_energy` with the lateral creep force and ẏ_Rc), against the
+    contact term of the minimal model's energy balance (10)-(11) for the same velocity
+    amplitude Â: W_contact = −π Â² κ / ω with κ = k₂k₃/V₀ (Table 1, or ``minimal_params``),
+    and the critical κ_c = −d_A d_R/(d_A + d_R) of (12).  The period: the last of the record
+    for a self-excited run, else the last one of the first analysis window (the ringing
+    after the entry)."""
+    from trambogie import wear
+    from trambogie.minimal import energy
+    from trambogie.minimal.params import load_minimal
+
+    if not frequency:
+        raise ParameterError("no vibration frequency: no period to integrate over")
+    t = np.asarray(data["t"], float)
+    period = 1.0 / frequency
+    t_end = float(t[-1]) if self_excited else min(
+        float(t[-1]), a.curve_entry_time + a.transient + a.steady_window)
+    fy = np.asarray(data[f"contact.leading_{inner}.creep_force"])[:, 0, 1]
+    v = np.asarray(data["yRc_dot"], float)
+    e = wear.cycle_energy(t, fy, v, period, t_end)
+    sel = _window(t, t_end - period, t_end)
+    amplitude = 0.5 * float(np.ptp(v[sel]))
+    omega = 2.0 * math.pi * frequency
+    p = load_minimal() if minimal_params is None else minimal_params
+    kappa = energy.creep_damping(p)
+    kappa_c = -p.dA * p.dR / (p.dA + p.dR)
+    kappa_eff = -e.fed_into_vibration * omega / (math.pi * amplitude**2) if amplitude > 0 else None
+    return {"window_s": [e.t_start, e.t_start + e.period], "period_s": e.period,
+            "vRc_amplitude": amplitude, "dissipated_J": e.dissipated,
+            "steady_part_J": e.steady_part, "fed_into_vibration_J": e.fed_into_vibration,
+            "minimal_model_fed_J": -math.pi * amplitude**2 * kappa / omega,
+            "contact_damping_N_s_m": kappa_eff, "minimal_model_kappa_N_s_m": kappa,
+            "minimal_model_critical_kappa_N_s_m": kappa_c}
+
+
+def polygon_metrics(data: Mapping[str, np.ndarray], wheel: str, t_from: float,
+                    frequency: float | None, s: AssessmentSettings,
+                    passes: int | None = None, seed: int | None = None) -> tuple[dict, Any]:
+    """Rim wear of ``wheel`` accumulated over repeated passes of the record from ``t_from``
+    (random wheel angle at the start of each, seeded; :func:`trambogie.wear.accumulate_passes`)
+    with the scenario's wear law (USFD Tγ/A or Archard), its circumferential order spectrum
+    of the depth per pass (band: the mean tread contact width 2b), and the dominant order
+    against eq. (24) for the run's frequency, the wheel's rolling speed and rolling radius.
+
+    Returns (summary dict, the :class:`trambogie.wear.RimWear`)."""
+    from trambogie import wear
+
+    t = np.asarray(data["t"], float)
+    sel = t >= t_from - 1e-12
+    if np.count_nonzero(sel) < 3:
+        raise ParameterError(f"no samples after t = {t_from:g} s for the rim wear")
+    key = f"contact.{wheel}"
+    theta = np.asarray(data[f"wheel.{wheel}.spin_angle"], float)[sel]
+    speed = np.asarray(data[f"wheel.{wheel}.rolling_speed"], float)[sel]
+    normal = np.asarray(data[f"{key}.normal_force"], float)[sel]
+    creep = np.asarray(data[f"{key}.creepage"], float)[sel]
+    force = np.asarray(data[f"{key}.creep_force"], float)[sel]
+    ab = np.asarray(data[f"{key}.semi_axes"], float)[sel]
+    active = np.asarray(data[f"{key}.active"], bool)[sel]
+    tg = np.where(active, wear.wear_number(force, creep), 0.0)
+    area = math.pi * ab[..., 0] * ab[..., 1]
+    if s.wear_law == "usfd":
+        rate = wear.USFDWear().volume_rate(np.maximum(tg, 0.0), area, speed[:, None])
+    else:
+        rate = wear.ArchardWear(s.wheel_hardness).volume_rate(normal, creep, speed[:, None], ab)
+    rate = np.where(active, rate, 0.0)
+    main = np.argmax(normal, axis=1)  # the patch of the most loaded contact smears the wear
+    half_length = ab[np.arange(ab.shape[0]), main, 0]
+    position = np.asarray(data[f"{key}.position"], float)[sel]
+    centre = np.asarray(data.get(f"body.rim_{wheel}.position", np.full((t.size, 3), np.nan)),
+                        float)[sel]
+    radius = float(np.nanmedian(np.linalg.norm(
+        (centre - position[np.arange(main.size), main])[:, [0, 2]], axis=1)))
+    if not math.isfinite(radius):
+        raise ParameterError(f"the results hold no body.rim_{wheel}.position (save_bodies)")
+    passes = s.polygon_passes if passes is None else passes
+    seed = s.polygon_seed if seed is None else seed
+    rim = wear.accumulate_passes(t[sel], theta, np.sum(rate, axis=1), half_length, passes, seed,
+                                 s.polygon_bins, radius)
+    band = 2.0 * float(np.median(ab[np.arange(main.size), main, 1]))
+    spec = rim.spectrum(band_width=band)
+    v = float(np.mean(speed))
+    predicted = wear.predicted_order(frequency, v, 2.0 * radius) if frequency else None
+    top = min(POLYGON_MAX_ORDER, int(spec.orders[-1]))
+    dominant, amp = spec.dominant(1, top)
+    depth = rim.depth(band) / rim.passes
+    return ({"wheel": wheel, "wear_law": s.wear_law, "passes": passes, "seed": seed,
+             "bins": s.polygon_bins, "t_from_s": t_from, "rolling_radius_m": radius,
+             "rolling_speed_m_s": v, "band_width_m": band,
+             "frequency_hz": frequency, "predicted_order_eq24": predicted,
+             "dominant_order": dominant, "dominant_amplitude_m": amp,
+             "mean_depth_per_pass_m": float(np.mean(depth)),
+             "worn_volume_per_pass_m3": rim.total_volume / rim.passes,
+             "orders": [int(o) for o in spec.orders[:top + 1]],
+             "amplitude_m": [float(x) for x in spec.amplitude[:top + 1]]}, rim)
