@@ -21,7 +21,7 @@ from trambogie.params import ParameterError
 
 # Command groups in the order they appear in --help.  A group is a module in
 # trambogie/commands exposing register(subparsers).
-GROUPS = ("minimal", "contact", "run", "modes", "reduce", "figures", "log", "listing")
+GROUPS = ("minimal", "contact", "run", "modes", "reduce", "figures", "log", "listing", "polygon")
 DEBUG_ENV = "TRAMBOGIE_DEBUG"  # set (to anything) to see the traceback of an internal error
 
 

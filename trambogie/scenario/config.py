@@ -448,6 +448,15 @@ class Scenario:
             irr = irr.scaled(s.irregularity_scale)
         return irr.faded_in(self.leading_axle_start, s.fade_in) if s.fade_in > 0 else irr
 
+    @property
+    def builtin_profiles(self) -> bool:
+        """Whether ``[profiles]`` names the built-in wheel and rail on both sides (the
+        model's default contact tables)."""
+        s = self.settings
+        names = [getattr(s, f"{kind}_profile{side}") or getattr(s, f"{kind}_profile")
+                 for kind in ("wheel", "rail") for side in ("_left", "_right")]
+        return names == ["builtin:tram-wheel"] * 2 + ["builtin:grooved-rail"] * 2
+
     def profiles(self) -> dict[str, tuple[Any, Any]]:
         """{side: (wheel profile, rail profile)} of ``[profiles]``, read once."""
         return self._profiles

@@ -598,3 +598,44 @@ def polygon_metrics(data: Mapping[str, np.ndarray], wheel: str, t_from: float,
              "worn_volume_per_pass_m3": rim.total_volume / rim.passes,
              "orders": [int(o) for o in spec.orders[:top + 1]],
              "amplitude_m": [float(x) for x in spec.amplitude[:top + 1]]}, rim)
+
+
+def _noted(notes: list[str], what: str, compute):
+    """``compute()``, or None with a note when its input does not allow it."""
+    try:
+        return compute()
+    except ParameterError as exc:
+        notes.append(f"{what}: {exc}")
+        return None
+
+
+def assessment_summary(scenario: Any, data: Mapping[str, np.ndarray], metrics: Mapping) -> dict:
+    """The issue-14 part of ``summary.json`` for a run of ``scenario``: the track's cant
+    figures (:func:`trambogie.track_cant.cant_summary`: cant deficiency, uncompensated
+    lateral acceleration), ``assessment`` (:func:`assessment_metrics` over the circular
+    curve), ``cycle_energy`` of the inner leading contact (:func:`cycle_energy_metrics`)
+    and ``polygon`` of the inner leading rim from the curve entry (:func:`polygon_metrics`,
+    without the spectrum's raw lists beyond ``POLYGON_MAX_ORDER``)."""
+    from trambogie.track_cant import cant_summary
+
+    track = scenario.track()
+    s = scenario.settings
+    a = AnalysisSettings.from_scenario(s)
+    settings = AssessmentSettings.from_scenario(s, scenario.contact)
+    notes: list[str] = []
+    out: dict[str, Any] = {"track_design": cant_summary(track, track.cant, s.speed)}
+    if not _wheels(data):
+        return {**out, "assessment_notes": ["the results hold no contact force_track rows"]}
+    series = assessment_series(data, settings)
+    section = (track.curve_start, track.curve_start + track.curve_length)
+    inner = track.inner_side
+    out["assessment"] = _noted(notes, "assessment", lambda: assessment_metrics(
+        data, series, inner, track.outer_side, a, settings, section))
+    f = metrics.get("vibration_frequency_hz")
+    out["cycle_energy"] = _noted(notes, "cycle_energy", lambda: cycle_energy_metrics(
+        data, inner, f, metrics.get("self_excited"), a))
+    poly = _noted(notes, "polygon", lambda: polygon_metrics(
+        data, f"leading_{inner}", s.curve_entry_time, f, settings))
+    out["polygon"] = None if poly is None else poly[0]
+    out["assessment_notes"] = notes
+    return out

@@ -27,7 +27,7 @@ import numpy as np
 from trambogie.jsonable import to_jsonable
 
 STATUSES = ("running", "completed", "interrupted", "diverged", "derailed", "non_finite",
-            "error")
+            "flange_climb", "error")
 
 
 def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:

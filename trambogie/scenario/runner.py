@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from trambogie.scenario.config import Scenario, bogie_module, dump_toml, tables_of
-from trambogie.scenario.metrics import AnalysisSettings, run_metrics
+from trambogie.scenario.metrics import AnalysisSettings, assessment_summary, run_metrics
 from trambogie.scenario.results import ResultsWriter
 from trambogie.scenario.step_accuracy import resolved_frequency
 
@@ -135,8 +135,9 @@ CURVE_LEAD = 0.05  # m before the curve where the leading axle starts for the cu
 
 
 def build_model(scenario: Scenario, initial_track_s: float | None = None):
-    """The :class:`BogieModel` of a scenario (track, speed, contact and solver settings),
-    its bogie centre at ``initial_track_s`` [m] (default: the scenario's start)."""
+    """The :class:`BogieModel` of a scenario (track, speed, contact and solver settings,
+    the profiles of ``[profiles]``), its bogie centre at ``initial_track_s`` [m] (default:
+    the scenario's start)."""
     s = scenario.settings
     model_module = bogie_module("model")
     solver = bogie_module("solver").SolverSettings.from_scenario(s)
@@ -145,7 +146,18 @@ def build_model(scenario: Scenario, initial_track_s: float | None = None):
         derailment_lift_threshold=s.derailment_lift_threshold,
         initial_track_s=(scenario.initial_track_s if initial_track_s is None
                          else initial_track_s),
+        profiles=None if scenario.builtin_profiles else scenario.profiles(),
     )
+
+
+def install_guards(scenario: Scenario, model) -> None:
+    """The flange-climb criterion of ``[assessment]`` as a sample guard of ``model``."""
+    s = scenario.settings
+    if s.flange_climb_guard:
+        guard = bogie_module("sampling").FlangeClimbGuard(
+            model, s.nadal_friction or scenario.contact.mu0, s.min_flange_angle,
+            s.flange_climb_distance)
+        model.sample_guards.append(guard)
 
 
 def settled_in_curve(scenario: Scenario, settle: float):
@@ -224,6 +236,7 @@ def run_scenario(
         phase, t0 = "build_s", start
         try:
             model = build_model(scenario)
+            install_guards(scenario, model)
             writer.static = {"body_names": list(model.body_names),
                              "wheel_names": list(model.wheel_names)}
             timings[phase] = time.perf_counter() - t0
@@ -263,6 +276,8 @@ def _summary(scenario: Scenario, track, writer: ResultsWriter, status: str, mess
     metrics = (run_metrics(data, track.inner_side, track.outer_side,
                            AnalysisSettings.from_scenario(s))
                if n else {"metric_notes": ["no samples saved"]})
+    if n > 2:
+        metrics.update(assessment_summary(scenario, data, metrics))
     f = metrics.get("vibration_frequency_hz")
     f_ok = resolved_frequency(s.step_size, s.spectral_radius_used)
     if f is not None and f > f_ok:
