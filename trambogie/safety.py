@@ -471,6 +471,66 @@ def lowpass(t: ArrayLike, x: ArrayLike, cutoff: float = LOWPASS_HZ, order: int =
     return sosfiltfilt(sos, x)
 
 
+GUARD_FILTER_ORDER = 2  # causal Butterworth of the run guard: ~11 ms group delay at 20 Hz
+
+
+def _guard_sos(dt: float, cutoff: float) -> np.ndarray | None:
+    """Second-order sections of the guard's causal low-pass (None: no filtering)."""
+    if cutoff <= 0 or cutoff >= 0.5 / dt:
+        return None
+    return butter(GUARD_FILTER_ORDER, 2.0 * cutoff * dt, output="sos")
+
+
+def causal_lowpass(t: ArrayLike, x: ArrayLike, cutoff: float = LOWPASS_HZ) -> np.ndarray:
+    """The run guard's filter over a whole uniformly sampled series: a causal
+    2nd-order Butterworth low-pass at ``cutoff`` [Hz] started at rest on the first value
+    (EN 14363 filters forces at 20 Hz; causal, so that the streaming guard
+    (:class:`CausalLowPass`) and the post-processed record see the same signal)."""
+    from scipy.signal import sosfilt, sosfilt_zi
+
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.size < 3:
+        return x.copy()
+    sos = _guard_sos(float(np.mean(np.diff(t))), cutoff)
+    if sos is None:
+        return x.copy()
+    return sosfilt(sos, x, zi=sosfilt_zi(sos) * x[0])[0]
+
+
+class CausalLowPass:
+    """Streaming form of :func:`causal_lowpass` for one vector of channels: call with each
+    sample's values (n,) and time; returns the filtered values (the input until the
+    sampling interval is known from the second sample)."""
+
+    def __init__(self, cutoff: float = LOWPASS_HZ) -> None:
+        self.cutoff = float(cutoff)
+        self._t: float | None = None
+        self._sos = None
+        self._z: np.ndarray | None = None
+        self._first: np.ndarray | None = None
+
+    def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
+        from scipy.signal import sosfilt, sosfilt_zi
+
+        x = np.asarray(x, dtype=float)
+        if self._t is None:
+            self._t, self._first = t, x.copy()
+            return x
+        if self._z is None:
+            self._sos = _guard_sos(t - self._t, self.cutoff)
+            if self._sos is None:
+                self.cutoff = 0.0
+            else:
+                zi = sosfilt_zi(self._sos)
+                self._z = zi[:, :, None] * self._first[None, None, :]
+                _, self._z = sosfilt(self._sos, self._first[None, :], axis=0, zi=self._z)
+        if self._sos is None:
+            return x
+        y, self._z = sosfilt(self._sos, x[None, :], axis=0, zi=self._z)
+        return y[0]
+
+
 def sliding_mean(s: ArrayLike, x: ArrayLike, window: float = SLIDING_WINDOW,
                  step: float = SLIDING_STEP) -> tuple[np.ndarray, np.ndarray]:
     """Means of ``x`` over windows of ``window`` metres of travel, centred every ``step`` m.

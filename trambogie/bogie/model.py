@@ -527,9 +527,9 @@ class BogieModel:
         mbs, sd = self.mbs, self.mbs.systemData
         stop: list[BaseException] = []
         first = self.sample()
+        on_sample(first)  # saved before a guard may stop the run on it
         for guard in self.sample_guards:
             guard(first)
-        on_sample(first)
         next_sample = [self.time + output_period]
         tol = 1e-6 * self.step_size  # float slack of the solver's time
 
@@ -544,9 +544,9 @@ class BogieModel:
                 while next_sample[0] <= t + tol:
                     next_sample[0] += output_period
                 sample = self.sampler.sample(q, qt)
+                on_sample(sample)
                 for guard in self.sample_guards:
                     guard(sample)
-                on_sample(sample)
                 if on_progress is not None:
                     on_progress(t)
             except BaseException as exc:  # noqa: BLE001 - re-raised after the solver returns

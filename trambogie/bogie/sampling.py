@@ -183,7 +183,9 @@ class StateSampler:
 class FlangeClimbGuard:
     """Sample guard of a run: the flange-climb criterion of :mod:`trambogie.safety` (Y/Q of
     a wheel above its Nadal limit over ``distance`` of travel) on every sample, raising
-    :class:`~.model.FlangeClimb` with the criterion's message.
+    :class:`~.model.FlangeClimb` with the criterion's message.  Y and Q are low-pass
+    filtered first (causal, ``cutoff``; EN 14363 filters the forces at 20 Hz), so that the
+    ~50 Hz vibration's force ripple does not cut a stretch above the limit into pieces.
 
     Parameters
     ----------
@@ -191,28 +193,41 @@ class FlangeClimbGuard:
     mu : friction coefficient of Nadal's limit [-].
     min_angle : contact angle [rad] above which a contact is a flange contact.
     distance : travel [m] above the limit that counts as climbing.
+    cutoff : low-pass cut-off of Y and Q [Hz] (0: unfiltered).
     """
 
-    def __init__(self, model, mu: float, min_angle: float, distance: float) -> None:
-        from trambogie.safety import FlangeClimbDetector
+    def __init__(self, model, mu: float, min_angle: float, distance: float,
+                 cutoff: float = 20.0) -> None:
+        from trambogie.safety import CausalLowPass, FlangeClimbDetector
 
         self.model = model
         self.wheels = list(model.h.contacts)
         self.sides = np.array([c.sign for c in model.h.contacts.values()])
         self.mu, self.min_angle = float(mu), float(min_angle)
         self.detector = FlangeClimbDetector(self.wheels, distance)
+        self.filter = CausalLowPass(cutoff)
         self._out = np.empty((len(self.wheels), 5))
 
     def __call__(self, sample: dict) -> None:
         from trambogie.bogie.model import FlangeClimb
-        from trambogie.safety import MIN_LOAD, WQ_NADAL, WQ_YQ, wheel_quantities_nb
+        from trambogie.safety import (
+            MIN_LOAD,
+            WQ_NADAL,
+            WQ_Q,
+            WQ_Y,
+            derailment_quotient,
+            wheel_quantities_nb,
+        )
 
         d = self.model.sampler.last_detail
         out = self._out
         wheel_quantities_nb(d[:, :, ck.D_FTX:ck.D_FTZ + 1], d[:, :, ck.D_ANGLE], d[:, :, ck.D_N],
                             self.sides, self.mu, self.min_angle, MIN_LOAD, out)
+        n = len(self.wheels)
+        yq_filtered = self.filter(float(sample["t"]), np.concatenate([out[:, WQ_Y], out[:, WQ_Q]]))
+        yq = derailment_quotient(yq_filtered[:n], yq_filtered[n:])
         climb = self.detector.update(float(sample["t"]), float(sample["track_s"]),
-                                     dict(zip(self.wheels, out[:, WQ_YQ], strict=True)),
+                                     dict(zip(self.wheels, yq, strict=True)),
                                      dict(zip(self.wheels, out[:, WQ_NADAL], strict=True)))
         if climb is not None:
             raise FlangeClimb(message=climb.message)

@@ -178,6 +178,10 @@ class ScenarioParams:
     flange_climb_distance: float = param(
         "assessment", "m", "travel above the Nadal limit that counts as flange climbing "
         "(EN 14363: the 2 m of (Y/Q)_2m)", "positive", default=2.0)
+    yq_filter: float = param(
+        "assessment", "Hz", "low-pass cut-off of Y and Q before the flange-climb criterion "
+        "(EN 14363 filters the forces at 20 Hz; causal 2nd-order Butterworth, trambogie/"
+        "safety.py); 0: unfiltered", "nonnegative", default=20.0, bounds=(0.0, 1000.0))
     nadal_friction: float = param(
         "assessment", "-", "friction coefficient of Nadal's limit (0: mu0 of [contact], the "
         "conservative choice with falling friction)", "nonnegative", default=0.0,

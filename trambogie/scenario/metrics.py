@@ -373,6 +373,7 @@ class AssessmentSettings:
     mu: float  # friction coefficient of Nadal's limit
     min_flange_angle: float = 0.5235987755982988
     flange_climb_distance: float = 2.0
+    yq_filter: float = 20.0
     wear_law: str = "usfd"
     wheel_hardness: float = 2.8e9
     polygon_passes: int = 100
@@ -382,7 +383,8 @@ class AssessmentSettings:
     @classmethod
     def from_scenario(cls, settings: Any, contact: Any) -> AssessmentSettings:
         return cls(settings.nadal_friction or contact.mu0, settings.min_flange_angle,
-                   settings.flange_climb_distance, settings.wear_law, settings.wheel_hardness,
+                   settings.flange_climb_distance, settings.yq_filter, settings.wear_law,
+                   settings.wheel_hardness,
                    settings.polygon_passes, settings.polygon_seed, settings.polygon_bins)
 
 
@@ -423,6 +425,17 @@ def assessment_series(data: Mapping[str, np.ndarray], a: AssessmentSettings) -> 
             out[f"axle.{axle}.guiding_force"] = safety.track_shift_force(forces[left],
                                                                          forces[right])
     return out
+
+
+def filtered_yq(t: np.ndarray, series: Mapping[str, np.ndarray], wheel: str,
+                cutoff: float) -> np.ndarray:
+    """Y/Q of ``wheel`` from Y and Q low-pass filtered like the run guard's
+    (:func:`trambogie.safety.causal_lowpass`; ``cutoff`` 0: unfiltered)."""
+    from trambogie import safety
+
+    y, q = series[f"wheel.{wheel}.Y"], series[f"wheel.{wheel}.Q"]
+    return safety.derailment_quotient(safety.causal_lowpass(t, y, cutoff),
+                                      safety.causal_lowpass(t, q, cutoff))
 
 
 def _last(t: np.ndarray, a: AnalysisSettings) -> np.ndarray:
@@ -478,7 +491,7 @@ def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.n
                            "guiding_force_mean_last_window_N": float(np.mean(sy[last]))}
     s_track = np.asarray(data["track_s"], float)
     episodes = safety.flange_climb_episodes(
-        t, s_track, {w: series[f"wheel.{w}.yq"] for w in wheels},
+        t, s_track, {w: filtered_yq(t, series, w, s.yq_filter) for w in wheels},
         {w: series[f"wheel.{w}.nadal"] for w in wheels}, s.flange_climb_distance)
     out = {"wheels": wheels, "axles": axles, "nadal_friction": s.mu,
            "flange_climb": [e.as_dict() for e in episodes if e.flagged],

@@ -156,7 +156,7 @@ def install_guards(scenario: Scenario, model) -> None:
     if s.flange_climb_guard:
         guard = bogie_module("sampling").FlangeClimbGuard(
             model, s.nadal_friction or scenario.contact.mu0, s.min_flange_angle,
-            s.flange_climb_distance)
+            s.flange_climb_distance, s.yq_filter)
         model.sample_guards.append(guard)
 
 
