@@ -164,8 +164,8 @@ def test_balanced_cant_gives_zero_deficiency_and_symmetric_loads(tmp_path):
     cant, radius = 0.05, 25.0
     v = float(equilibrium_speed(radius, cant, 1.5))
     assert v == pytest.approx(math.sqrt(GRAVITY * radius * cant / 1.5), rel=1e-12)
-    common = ("transition_length=0", "cant_run_out=4", f"speed={v!r}", "t_end=3.6",
-              "curve_entry_time=1.0", "curve_length=20")
+    common = ("transition_length=0", "cant_run_out=4", f"speed={v!r}", "t_end=4.6",
+              "curve_entry_time=2.0", "curve_length=20")
     loads = {}
     for label, extra in (("balanced", (f"cant={cant}",)), ("level", ())):
         overrides = common + extra
@@ -195,7 +195,6 @@ def _sinusoidal_survey(path: Path, wavelength: float, amplitude: float, length: 
     path.write_text("s,alignment,level,cross_level,gauge\n" + rows + "\n")
 
 
-@pytest.mark.slow
 def test_sinusoidal_alignment_excites_the_wheelset_at_v_over_lambda(tmp_path):
     """A lateral alignment A sin(2π s/λ) of λ = 0.8 m on the straight at V = 4 m/s forces the
     wheelsets at V/λ = 5 Hz: the lateral rail force on the leading left wheel oscillates at
@@ -204,15 +203,16 @@ def test_sinusoidal_alignment_excites_the_wheelset_at_v_over_lambda(tmp_path):
     wavelength, speed = 0.8, 4.0
     _sinusoidal_survey(tmp_path / "sine.csv", wavelength, 1e-3, 40.0)
     path = _scenario_file(tmp_path, '[irregularities]\nirregularity_file = "sine.csv"\n'
-                          'fade_in = 1.0\n[track]\ncurve_entry_time = 5.0\n'
-                          '[solver]\nt_end = 3.0\n')
+                          'fade_in = 1.0\n[track]\ncurve_entry_time = 3.0\n'
+                          '[analysis]\ntransient = 0.1\nsteady_window = 0.1\n'
+                          '[solver]\nt_end = 3.3\n')
     sc = load_scenario(path)
     out = run_scenario(sc, tmp_path / "run", flush_interval=None)
     assert out.status == "completed", out.message
     data = dict(np.load(tmp_path / "run" / "timeseries.npz"))
     t = data["t"]
     fy = np.sum(data["contact.leading_left.force_track"][:, :, 1], axis=1)
-    sel = t > 1.0  # after the fade-in (1 m) and the start transient
+    sel = (t > 1.0) & (t < 2.9)  # after the fade-in (1 m), before the curve entry at 3 s
     f = signals.dominant_frequency(t[sel], fy[sel], fmin=1.0, fmax=30.0)
     f = f[0] if isinstance(f, tuple) else f
     assert float(f) == pytest.approx(speed / wavelength, abs=0.1)
@@ -320,3 +320,11 @@ def test_guard_filter_streaming_equals_the_series_filter():
     gain = 0.5 * np.ptp(series[t > 1.0, 0])
     # bilinear-transform warping at 47 Hz with 2 kHz sampling: < 1 % of the analogue gain
     assert gain == pytest.approx(1 / math.sqrt(1 + (47 / 20) ** 4), rel=0.02)
+
+
+def test_cant_ramp_under_the_vehicle_start_is_refused(tmp_path):
+    """A cant run-out reaching back under the vehicle at t = 0 is a one-line error naming
+    the key (the static equilibrium is found on level track)."""
+    sc = load_scenario(HEADLINE, ("cant=0.05", "cant_run_out=13"))
+    with pytest.raises(ParameterError, match="'cant_run_out' = 13.0 m: the cant ramp would begin"):
+        sc.track()

@@ -13,7 +13,6 @@ rim (polar) and its order spectrum (:func:`trambogie.viz.assessment_figures.draw
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 from pathlib import Path
@@ -64,17 +63,13 @@ def _load(results: Path) -> tuple[dict, dict]:
 
 
 def _settings(summary: dict, results: Path):
-    from trambogie.scenario.metrics import AssessmentSettings
+    from trambogie.scenario.metrics import assessment_settings_of
 
-    scenario = summary.get("scenario", {})
-    table = scenario.get("assessment")
-    mu0 = scenario.get("contact", {}).get("mu0")
-    if not isinstance(table, dict) or mu0 is None:
+    settings = assessment_settings_of(summary)
+    if settings is None:
         raise UserError(f"polygon: {results / 'summary.json'}: no [assessment] table or mu0 in "
                         "its scenario (a run made before the assessment existed: run it again)")
-    names = {f.name for f in dataclasses.fields(AssessmentSettings)} - {"mu"}
-    return AssessmentSettings(mu=table.get("nadal_friction") or mu0,
-                              **{k: v for k, v in table.items() if k in names})
+    return settings
 
 
 def run(args) -> int:

@@ -392,6 +392,15 @@ class Scenario:
             from trambogie.track_cant import Cant
             cant = Cant.for_track(base, s.cant, s.cant_run_out or None, s.rail_centre_distance,
                                   s.cant_pivot)
+            ramp_start = float(cant.profile.stations[0])
+            if ramp_start < self.leading_axle_start:
+                # the static equilibrium is found on level track (its Newton iteration fails
+                # with wheels on a cant ramp)
+                raise ParameterError(
+                    f"{self.path}: parameter 'cant_run_out' = {s.cant_run_out!r} m: the cant "
+                    f"ramp would begin at s = {ramp_start:.3f} m, before the leading axle's "
+                    f"start {self.leading_axle_start:.3f} m (the vehicle is assembled on level "
+                    "track); shorten it or enter the curve later (curve_entry_time)")
         if s.gradient != 0:
             gradient = self._gradient(base)
         irregular = self._irregularities(base)

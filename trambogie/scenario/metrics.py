@@ -72,6 +72,7 @@ None, and ``metric_notes`` says why.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from collections.abc import Mapping
@@ -386,6 +387,20 @@ class AssessmentSettings:
                    settings.flange_climb_distance, settings.yq_filter, settings.wear_law,
                    settings.wheel_hardness,
                    settings.polygon_passes, settings.polygon_seed, settings.polygon_bins)
+
+
+def assessment_settings_of(summary: Mapping[str, Any]) -> AssessmentSettings | None:
+    """The :class:`AssessmentSettings` of a saved run from its ``summary.json`` (the
+    resolved ``[assessment]`` table and mu0 of ``[contact]``); None for a run made before
+    the table existed."""
+    scenario = summary.get("scenario", {})
+    table = scenario.get("assessment")
+    mu0 = scenario.get("contact", {}).get("mu0")
+    if not isinstance(table, Mapping) or mu0 is None:
+        return None
+    names = {f.name for f in dataclasses.fields(AssessmentSettings)} - {"mu"}
+    return AssessmentSettings(mu=table.get("nadal_friction") or mu0,
+                              **{k: v for k, v in table.items() if k in names})
 
 
 def _wheels(data: Mapping[str, np.ndarray]) -> list[str]:

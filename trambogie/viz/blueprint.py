@@ -105,12 +105,16 @@ def _eye(hints: ViewHints) -> rrb.EyeControls3D:
                              tracking_entity=FOLLOW)
 
 # (entity path, tab title) of the time-series tabs
+POLYGON = "plots/polygon_orders"  # order spectrum of the inner leading rim's wear
 DETAILED_TABS = (
     ("plots/creepage", "lateral creepage"),
     ("plots/creep_force", "lateral creep force [N]"),
     ("plots/normal_force", "normal force [N]"),
     ("plots/aoa", "angle of attack [rad]"),
     ("plots/bending", "axle bending [m]"),
+    ("plots/yq", "Y/Q per wheel and its Nadal limit"),
+    ("plots/guiding_force", "guiding force ΣY of each wheelset on the track [N]"),
+    ("plots/tgamma", "wear number Tγ per contact [N]"),
 )
 MINIMAL_TABS = (
     ("plots/creepage", "lateral creepage ν_y"),
@@ -131,7 +135,9 @@ def _right_column(tabs: tuple[tuple[str, str], ...], vrc_name: str,
             rrb.Spatial2DView(origin=SPECTRUM, name="Welch spectrum of ẏ_Rc: f [Hz]",
                               visual_bounds=_bounds(hints.spectrum)),
         ),
-        rrb.Tabs(*(_series(path, name) for path, name in tabs)),
+        rrb.Tabs(*(_series(path, name) for path, name in tabs),
+                 *([rrb.BarChartView(origin=POLYGON, name="rim polygon: wear per pass by order")]
+                   if tabs is DETAILED_TABS else [])),
         row_shares=[3, 3, 3],
     )
 

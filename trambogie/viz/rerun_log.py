@@ -97,6 +97,7 @@ def log_detailed_run(results_dir: str | Path, *, rrd: str | None = None, spawn: 
         indexes = _indexes(run)
         log_oscillation(rec, run, minimal_params, indexes)
         _log_detailed_series(rec, run)
+        _log_assessment(rec, run)
         log_scene(rec, run, indexes, exaggeration, rim_exaggeration)
     finally:
         _close(rec, connect)
@@ -237,8 +238,10 @@ def log_oscillation(rec: rr.RecordingStream, run: rd.Run, params: MinimalParams 
     _log_characteristic(rec, run, osc, p, nu_range, indexes)
     f, psd, f_peak = rd.spectrum(osc)
     _log_spectrum(rec, f, psd, f_peak)
-    rec.log(bp.SUMMARY, rr.TextDocument(summary_markdown(run, osc, pred, f_peak, nu_range),
-                                        media_type=rr.MediaType.MARKDOWN), static=True)
+    text = summary_markdown(run, osc, pred, f_peak, nu_range)
+    if run.kind == rd.DETAILED and run.summary.get("assessment"):
+        text += "\n\n" + assessment_markdown(run.summary)
+    rec.log(bp.SUMMARY, rr.TextDocument(text, media_type=rr.MediaType.MARKDOWN), static=True)
 
 
 def _log_predictions(rec, run: rd.Run, osc: rd.Oscillation, pred: dict[str, float]) -> None:
@@ -427,3 +430,83 @@ def _log_detailed_series(rec: rr.RecordingStream, run: rd.Run) -> None:
         if f"axle.{axle}.bending" in run.data:
             _scalars(rec, f"plots/bending/{axle}", full, run[f"axle.{axle}.bending"],
                      name=f"{axle} axle")
+
+
+# ---- safety and wear (issue 14) -------------------------------------------------------------
+def _log_assessment(rec: rr.RecordingStream, run: rd.Run) -> None:
+    """Y/Q per wheel against its Nadal limit (where in flange contact), the guiding force of
+    each wheelset, the wear number Tγ per contact slot and the order spectrum of the inner
+    leading rim's polygon (summary.json; its figures also in the summary document); nothing
+    for a run saved before these existed."""
+    from trambogie.scenario.metrics import assessment_series, assessment_settings_of
+
+    settings = assessment_settings_of(run.summary)
+    if settings is None or not any(f"contact.{w}.force_track" in run.data for w in run.wheels):
+        return
+    series = assessment_series(run.data, settings)
+    full = _indexes(run)
+    for wheel in run.wheels:
+        if f"wheel.{wheel}.yq" not in series:
+            continue
+        colour = series_colour(wheel, 0)
+        yq = np.nan_to_num(series[f"wheel.{wheel}.yq"], nan=0.0)
+        _scalars(rec, f"plots/yq/{wheel}/yq", full, yq, colour=colour, name=f"{wheel} Y/Q")
+        nadal = series[f"wheel.{wheel}.nadal"]
+        flange = np.isfinite(nadal)
+        if flange.any():
+            _scalars(rec, f"plots/yq/{wheel}/nadal", _indexes(run, flange), nadal[flange],
+                     colour=series_colour(wheel, 2), name=f"{wheel} Nadal limit")
+        tg = series[f"contact.{wheel}.tgamma"]
+        active = np.asarray(run[f"contact.{wheel}.active"], dtype=bool)
+        for k in range(tg.shape[1]):
+            if active[:, k].any():
+                slot = rd.SLOTS[k] if k < len(rd.SLOTS) else f"slot{k}"
+                _scalars(rec, f"plots/tgamma/{wheel}/{slot}", _indexes(run, active[:, k]),
+                         tg[active[:, k], k], colour=series_colour(wheel, k),
+                         name=f"{wheel} {slot}")
+    for axle in ("leading", "trailing"):
+        key = f"axle.{axle}.guiding_force"
+        if key in series:
+            _scalars(rec, f"plots/guiding_force/{axle}", full, series[key],
+                     name=f"{axle} wheelset")
+    poly = run.summary.get("polygon")
+    if isinstance(poly, dict) and poly.get("amplitude_m"):
+        rec.log(bp.POLYGON, rr.BarChart(np.asarray(poly["amplitude_m"][1:], dtype=float) * 1e9),
+                static=True)
+
+
+def assessment_markdown(summary: dict) -> str:
+    """Safety, energy and polygon figures of summary.json as a markdown section."""
+    def num(value, spec: str) -> str:
+        return "–" if not isinstance(value, (int, float)) else format(value, spec)
+
+    lines = ["## safety and wear", ""]
+    design = summary.get("track_design") or {}
+    lines.append(f"cant {num(design.get('cant_m'), '.3f')} m, cant deficiency "
+                 f"{num(design.get('cant_deficiency_m'), '.4f')} m, uncompensated lateral "
+                 f"acceleration {num(design.get('uncompensated_lateral_acceleration_m_s2'), '.3f')}"
+                 " m/s²")
+    a = summary.get("assessment") or {}
+    lines += ["", "| wheel | Y/Q max | Nadal min | Y max [kN] | Tγ mean [N] |", "|---|---|---|---|---|"]
+    for wheel, w in (a.get("wheels") or {}).items():
+        y = w.get("Y_max_N")
+        lines.append(f"| {wheel} | {num(w.get('yq_max'), '.3f')} | {num(w.get('nadal_min'), '.3f')} "
+                     f"| {num(None if y is None else y / 1e3, '.2f')} "
+                     f"| {num(w.get('tgamma_mean_last_window_N'), '.1f')} |")
+    for axle, g in (a.get("axles") or {}).items():
+        lines.append(f"\nguiding force {axle}: max |ΣY| {num(g.get('guiding_force_max_abs_N'), '.0f')} N")
+    e = summary.get("cycle_energy") or {}
+    if e:
+        lines.append(f"\ninner leading contact over one period: dissipated "
+                     f"{num(e.get('dissipated_J'), '.3f')} J, fed into the vibration "
+                     f"{num(e.get('fed_into_vibration_J'), '.3g')} J (minimal model (11): "
+                     f"{num(e.get('minimal_model_fed_J'), '.3g')} J); contact damping "
+                     f"{num(e.get('contact_damping_N_s_m'), '.0f')} N s/m against κ = "
+                     f"{num(e.get('minimal_model_kappa_N_s_m'), '.0f')} and κ_c = "
+                     f"{num(e.get('minimal_model_critical_kappa_N_s_m'), '.0f')} N s/m (12)")
+    poly = summary.get("polygon") or {}
+    if poly:
+        lines.append(f"\npolygon of the {poly.get('wheel')} rim over {poly.get('passes')} passes: "
+                     f"dominant order {poly.get('dominant_order')}, eq. (24) "
+                     f"{num(poly.get('predicted_order_eq24'), '.2f')}")
+    return "\n".join(lines)
