@@ -99,7 +99,6 @@ def test_traction_body_follows_the_canted_track_frame():
 
 
 # ---- measured profiles --------------------------------------------------------------------------
-@pytest.mark.slow
 def test_profile_files_identical_to_the_builtins_give_the_same_contact():
     """The shipped SIMPACK files generic_tram_wheel.prw / generic_grooved_rail.prr hold the
     built-in profiles' shapes (trambogie/data/profiles/make_profiles.py): read from the files
@@ -226,7 +225,6 @@ def track_run(tmp_path_factory):
     return run_scenario(sc, out, flush_interval=None)
 
 
-@pytest.mark.slow
 def test_track_scenario_runs_with_every_figure(track_run):
     s = track_run.summary
     assert track_run.status == "completed", track_run.message

@@ -19,9 +19,6 @@ from pathlib import Path
 
 from trambogie.errors import UserError
 
-SUMMARY_ORDERS = 8  # strongest orders listed in the text output
-
-
 def register(sub) -> None:
     p = sub.add_parser(
         "polygon",
@@ -117,8 +114,11 @@ def _print(p: dict) -> None:
           f"pass {p['mean_depth_per_pass_m'] * 1e9:.4g} nm")
     print(f"  dominant order {p['dominant_order']} ({p['dominant_amplitude_m'] * 1e9:.4g} nm per "
           f"pass); eq. (24): {'-' if pred is None else f'{pred:.2f}'}")
-    ranked = sorted(zip(p["orders"][1:], p["amplitude_m"][1:], strict=True),
-                    key=lambda oa: -oa[1])[:SUMMARY_ORDERS]
-    print("  strongest orders: " + ", ".join(f"{o} ({a * 1e9:.3g} nm)" for o, a in ranked))
+    amp = p["amplitude_m"]
+    print("  strongest orders: " + ", ".join(f"{o} ({amp[o] * 1e9:.3g} nm)"
+                                            for o in p["strongest_orders"]))
+    if p["eq24_nearest_order"] is not None:
+        print(f"  order {p['eq24_nearest_order']} (nearest to eq. (24)): rank "
+              f"{p['eq24_nearest_order_rank']}, {p['eq24_nearest_order_amplitude_m'] * 1e9:.3g} nm")
     if "figure" in p:
         print(f"  figure: {p['figure']}")

@@ -364,7 +364,8 @@ def run_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
 
 # ---- safety, wear, energy and the polygon (issue 14) -------------------------------------
 WHEEL_SERIES = ("Y", "Q", "yq", "flange_angle", "nadal", "tgamma")
-POLYGON_MAX_ORDER = 100  # orders reported in summary.json (eq. (24) gives ~36 at 4 m/s)
+POLYGON_MAX_ORDER = 100  # orders reported in summary.json (eq. (24) gives ~26 at 4 m/s)
+POLYGON_STRONGEST = 8  # the strongest orders listed by amplitude
 
 
 @dataclass(frozen=True)
@@ -617,11 +618,18 @@ def polygon_metrics(data: Mapping[str, np.ndarray], wheel: str, t_from: float,
     top = min(POLYGON_MAX_ORDER, int(spec.orders[-1]))
     dominant, amp = spec.dominant(1, top)
     depth = rim.depth(band) / rim.passes
+    amplitudes = np.asarray(spec.amplitude[1:top + 1], dtype=float)
+    ranked = [int(k) + 1 for k in np.argsort(-amplitudes)]
+    near = None if predicted is None or not 1 <= round(predicted) <= top else int(round(predicted))
     return ({"wheel": wheel, "wear_law": s.wear_law, "passes": passes, "seed": seed,
              "bins": s.polygon_bins, "t_from_s": t_from, "rolling_radius_m": radius,
              "rolling_speed_m_s": v, "band_width_m": band,
              "frequency_hz": frequency, "predicted_order_eq24": predicted,
              "dominant_order": dominant, "dominant_amplitude_m": amp,
+             "strongest_orders": ranked[:POLYGON_STRONGEST],
+             "eq24_nearest_order": near,
+             "eq24_nearest_order_rank": None if near is None else ranked.index(near) + 1,
+             "eq24_nearest_order_amplitude_m": None if near is None else float(amplitudes[near - 1]),
              "mean_depth_per_pass_m": float(np.mean(depth)),
              "worn_volume_per_pass_m3": rim.total_volume / rim.passes,
              "orders": [int(o) for o in spec.orders[:top + 1]],
