@@ -36,34 +36,30 @@ def _scenario_file(tmp_path: Path, body: str, name: str = "s.toml") -> Path:
 
 
 # ---- bad input: one line naming the key and the file ----------------------------------------
-def test_unknown_profile_file_names_key_and_file(tmp_path):
-    path = _scenario_file(tmp_path, '[profiles]\nwheel_profile_left = "no_such_wheel.prw"\n')
-    sc = load_scenario(path)
+def _one_line_error(action, *fragments: str) -> None:
     with pytest.raises(ParameterError) as err:
-        sc.profiles()
+        action()
     text = str(err.value)
     assert "\n" not in text
-    assert str(path) in text and "'wheel_profile_left'" in text and "no_such_wheel.prw" in text
+    for fragment in fragments:
+        assert fragment in text
+
+
+def test_unknown_profile_file_names_key_and_file(tmp_path):
+    path = _scenario_file(tmp_path, '[profiles]\nwheel_profile_left = "no_such_wheel.prw"\n')
+    _one_line_error(load_scenario(path).profiles, str(path), "'wheel_profile_left'",
+                    "no_such_wheel.prw")
 
 
 def test_unknown_spectrum_names_key_and_file(tmp_path):
     path = _scenario_file(tmp_path, '[irregularities]\nspectrum = "fra-9"\n')
-    with pytest.raises(ParameterError) as err:
-        load_scenario(path)
-    text = str(err.value)
-    assert "\n" not in text and "spectrum" in text and "fra-9" in text and str(path) in text
+    _one_line_error(lambda: load_scenario(path), str(path), "spectrum", "fra-9")
 
 
 def test_malformed_irregularity_file_names_key_and_file(tmp_path):
-    survey = tmp_path / "survey.csv"
-    survey.write_text("s,alignment,bogus\n0,0,0\n1,0.001,0\n")
+    (tmp_path / "survey.csv").write_text("s,alignment,bogus\n0,0,0\n1,0.001,0\n")
     path = _scenario_file(tmp_path, '[irregularities]\nirregularity_file = "survey.csv"\n')
-    sc = load_scenario(path)
-    with pytest.raises(ParameterError) as err:
-        sc.track()
-    text = str(err.value)
-    assert "\n" not in text
-    assert "'irregularity_file'" in text and "survey.csv" in text and "bogus" in text
+    _one_line_error(load_scenario(path).track, "'irregularity_file'", "survey.csv", "bogus")
 
 
 # ---- the traction body on the canted track ----------------------------------------------------

@@ -20,11 +20,10 @@ from trambogie.commands.common import add_json_option, print_json, to_jsonable
 import sys
 
 from trambogie.contact.profiles import (
+    BUILTIN_PROFILES,
     Profile,
     commented_points,
-    grooved_rail,
-    read_profile,
-    tram_wheel,
+    load_profile,
 )
 from trambogie.contact.table import equivalent_conicity
 from trambogie.contact.wheel import Wheelset
@@ -32,7 +31,7 @@ from trambogie.outputs import writable_file
 from trambogie.params import ParameterError
 
 MAX_SHIFTS = 20001
-BUILTIN = {"builtin:tram-wheel": tram_wheel, "builtin:grooved-rail": grooved_rail}
+BUILTIN = BUILTIN_PROFILES
 CONTACT_KEYS = ("side", "slot", "y_rail", "z_rail", "y_wheel", "z_wheel", "contact_angle",
                 "rolling_radius", "gap", "x", "A", "B")
 
@@ -83,16 +82,11 @@ GAUGE_HEIGHT_RANGE = (0.0, 0.05)  # gauge measured 14 mm below the top of the ra
 
 
 def _profile(name: str, kind: str, flange_back: float | None) -> Profile:
-    if name in BUILTIN:
-        prof = BUILTIN[name]()
-        if prof.kind != kind:
-            raise UserError(f"--{kind}: {name} is a {prof.kind} profile")
-        return prof
-    if name.startswith("builtin:"):
-        raise UserError(f"--{kind}: {name}: no such built-in profile (built-ins: "
-                        f"{', '.join(BUILTIN)})")
     options = {"flange_back": flange_back} if kind == "wheel" else {}
-    return read_profile(Path(name), kind=kind, **options)
+    try:
+        return load_profile(name, kind, **options)
+    except ParameterError as exc:
+        raise UserError(f"--{kind}: {exc}") from None
 
 
 def flange_back_warning(name: str, wheel: Profile) -> str | None:

@@ -563,11 +563,12 @@ BUILTIN_PROFILES = {"builtin:tram-wheel": tram_wheel, "builtin:grooved-rail": gr
 
 def load_profile(spec: str | Path, kind: Kind, base: Path | None = None,
                  smoothing: float = 0.0, z_down: bool = False,
-                 mirror_y: bool = False) -> Profile:
+                 mirror_y: bool = False, **options) -> Profile:
     """A profile named in a scenario or on the command line: a built-in
     (:data:`BUILTIN_PROFILES`), a SIMPACK file, a y-z text file (millimetres, profile frame
     unless ``z_down`` / ``mirror_y``) or a shipped profile's name; relative paths against
-    ``base``.  ``kind`` ("wheel" or "rail") is checked."""
+    ``base``.  ``kind`` ("wheel" or "rail") is checked; ``options`` go to
+    :func:`read_profile` (e.g. ``flange_back``)."""
     name = str(spec)
     if name in BUILTIN_PROFILES:
         prof = BUILTIN_PROFILES[name]()
@@ -578,6 +579,6 @@ def load_profile(spec: str | Path, kind: Kind, base: Path | None = None,
         raise ParameterError(f"{name}: no such built-in profile (built-ins: "
                              f"{', '.join(BUILTIN_PROFILES)})")
     path = resources.find("profiles", name, base)
-    if path.suffix.lower() in (".prw", ".prr"):
-        return read_profile(path, kind, smoothing=smoothing)
-    return read_profile(path, kind, smoothing=smoothing, z_down=z_down, mirror_y=mirror_y)
+    if path.suffix.lower() not in (".prw", ".prr"):
+        options.update(z_down=z_down, mirror_y=mirror_y)
+    return read_profile(path, kind, smoothing=smoothing, **options)
