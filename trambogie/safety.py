@@ -70,7 +70,7 @@ MIN_LOAD = 100.0  # N; below, the wheel counts as unloaded and Y/Q as undefined
 
 
 # ---- limits ---------------------------------------------------------------------------------
-@numba.vectorize(["float64(float64, float64)"], cache=True)
+@numba.njit(cache=True)
 def _nadal(flange_angle: float, mu: float) -> float:
     tan = math.tan(flange_angle)
     return (tan - mu) / (1.0 + mu * tan)
@@ -85,7 +85,8 @@ def nadal_limit(flange_angle: ArrayLike, mu: ArrayLike) -> np.ndarray:
         raise ParameterError(f"nadal: friction coefficient {mu} must be >= 0")
     if np.any((delta <= 0) | (delta >= 0.5 * math.pi)):
         raise ParameterError(f"nadal: flange angle {delta} rad must be in (0, π/2)")
-    return np.asarray(_nadal(delta, mu))
+    tan = np.tan(delta)
+    return (tan - mu) / (1.0 + mu * tan)
 
 
 def weinstock_limit(flange_angle: ArrayLike, mu_flange: ArrayLike, mu_other: ArrayLike) -> np.ndarray:
@@ -162,15 +163,18 @@ def wheel_forces(force_track: ArrayLike, side: str) -> tuple[np.ndarray, np.ndar
     return -_side(side) * f[..., 1], f[..., 2]
 
 
-@numba.vectorize(["float64(float64, float64, float64)"], cache=True)
+@numba.njit(cache=True)
 def _quotient(Y: float, Q: float, min_load: float) -> float:
     return Y / Q if Q >= min_load else math.nan
 
 
 def derailment_quotient(Y: ArrayLike, Q: ArrayLike, min_load: float = MIN_LOAD) -> np.ndarray:
     """Y/Q [-]; NaN where the wheel is unloaded (Q < ``min_load`` [N])."""
-    return np.asarray(_quotient(np.asarray(Y, dtype=float), np.asarray(Q, dtype=float),
-                                float(min_load)))
+    Y = np.asarray(Y, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    out = np.full(np.broadcast(Y, Q).shape, np.nan)
+    np.divide(Y, Q, out=out, where=Q >= min_load)
+    return out
 
 
 @numba.njit(cache=True)

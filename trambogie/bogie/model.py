@@ -76,7 +76,7 @@ from trambogie.bogie.bodies import (
 )
 from trambogie.bogie.axle_kernel import FloatingFrameAxle
 from trambogie.bogie.compiled_forces import CompiledForces
-from trambogie.bogie.contact_kernel import W_Z
+from trambogie.bogie.contact_kernel import D_ACTIVE, D_PZ, W_Z
 from trambogie.bogie.contact_force import (
     CONTACT_SLOTS,
     RimContacts,
@@ -445,7 +445,7 @@ class BogieModel:
             self._set_spin_locks(False)
         q = mbs.systemData.GetODE2Coordinates()
         mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
-        radii = {name: self._rolling_radius(name) for name in self.h.wheels}
+        radii = self._rolling_radii(q)
         qt = self._travelling_velocities(radii)
         mbs.systemData.SetODE2Coordinates_t(qt, configuration=exu.ConfigurationType.Initial)
         mbs.systemData.SetODE2Coordinates_tt(np.zeros_like(qt),
@@ -470,14 +470,17 @@ class BogieModel:
         for obj in self._spin_locks:
             self.mbs.SetObjectParameter(obj, "activeConnector", active)
 
-    def _rolling_radius(self, name: str) -> float:
-        """Height [m] of the rim centre above its tread contact point (static state)."""
-        wheel = self.h.wheels[name]
-        pos, rot, _, _ = self._node_pose(wheel.rim_node)
-        smp = self.h.contacts[name].sample(pos, rot[:, 1], np.zeros(3), np.zeros(3))
-        if not smp.active[0]:
-            return self.params.wheel_radius
-        return float(pos[2] - smp.position[0, 2])
+    def _rolling_radii(self, q: np.ndarray) -> dict[str, float]:
+        """Height [m] of each rim centre above its tread contact point (static state ``q``,
+        at rest), from one evaluation of all rims' contacts."""
+        g = self.sampler._rim_gather
+        detail, _ = self.h.rims.details(q[g], np.zeros(g.size))
+        radii = {}
+        for i, name in enumerate(self.h.contacts):
+            z = self._node_pose(self.h.wheels[name].rim_node)[0][2]
+            radii[name] = (float(z - detail[i, 0, D_PZ]) if detail[i, 0, D_ACTIVE] > 0.5
+                           else self.params.wheel_radius)
+        return radii
 
     def _travelling_velocities(self, radii: dict[str, float]) -> np.ndarray:
         """ODE2 velocities of rigid forward motion at ``speed``, wheels rolling without
