@@ -322,3 +322,31 @@ def test_cant_ramp_under_the_vehicle_start_is_refused(tmp_path):
     sc = load_scenario(HEADLINE, ("cant=0.05", "cant_run_out=13"))
     with pytest.raises(ParameterError, match="'cant_run_out' = 13.0 m: the cant ramp would begin"):
         sc.track()
+
+
+def test_cycle_energy_metric_recovers_a_linear_contact_damping():
+    """A contact whose lateral force on the wheel follows F = −κ ẏ (the minimal model's rim
+    feels −F_y, F_y = κ ẏ about the steady state; κ < 0 on the falling friction branch)
+    under ẏ = Â sin ωt feeds W = −π Â² κ/ω per period into the vibration,
+    the contact term of eq. (11); the metric's effective damping recovers κ (trapezoidal
+    quadrature with 40 samples per period: 1e-3), and the minimal model's figure of the same
+    Â is the formula with Table 1's κ."""
+    from trambogie.minimal import energy
+    from trambogie.minimal.params import load_minimal
+    from trambogie.scenario.metrics import AnalysisSettings, cycle_energy_metrics
+
+    f, amp, kappa = 50.0, 0.05, -3000.0
+    t = np.arange(0.0, 1.0, 1 / (40 * f))
+    v = 0.01 + amp * np.sin(2 * math.pi * f * t)  # a steady slip part as well
+    force = np.zeros((t.size, 3, 3))
+    force[:, 0, 1] = 500.0 - kappa * (v - 0.01)
+    data = {"t": t, "yRc_dot": v, "contact.leading_left.creep_force": force}
+    a = AnalysisSettings(curve_entry_time=0.0, transient=0.1, steady_window=0.3)
+    e = cycle_energy_metrics(data, "left", f, True, a)
+    omega = 2 * math.pi * f
+    assert e["fed_into_vibration_J"] == pytest.approx(-math.pi * amp**2 * kappa / omega, rel=1e-3)
+    assert e["contact_damping_N_s_m"] == pytest.approx(kappa, rel=1e-3)
+    p = load_minimal()
+    assert e["minimal_model_kappa_N_s_m"] == pytest.approx(energy.creep_damping(p), rel=1e-12)
+    assert e["minimal_model_fed_J"] == pytest.approx(
+        -math.pi * e["vRc_amplitude"]**2 * energy.creep_damping(p) / omega, rel=1e-12)
