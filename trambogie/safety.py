@@ -505,34 +505,42 @@ def causal_lowpass(t: ArrayLike, x: ArrayLike, cutoff: float = LOWPASS_HZ) -> np
 class CausalLowPass:
     """Streaming form of :func:`causal_lowpass` for one vector of channels: call with each
     sample's values (n,) and time; returns the filtered values (the input until the
-    sampling interval is known from the second sample)."""
+    sampling interval is known from the second sample).  The one second-order section in
+    transposed direct form II, in numpy (a run guard calls it every sample)."""
 
     def __init__(self, cutoff: float = LOWPASS_HZ) -> None:
         self.cutoff = float(cutoff)
         self._t: float | None = None
-        self._sos = None
-        self._z: np.ndarray | None = None
+        self._sos: np.ndarray | None = None
+        self._z: np.ndarray | None = None  # (2, n) the section's state
         self._first: np.ndarray | None = None
 
     def __call__(self, t: float, x: np.ndarray) -> np.ndarray:
-        from scipy.signal import sosfilt, sosfilt_zi
-
         x = np.asarray(x, dtype=float)
         if self._t is None:
             self._t, self._first = t, x.copy()
             return x
         if self._z is None:
+            from scipy.signal import sosfilt_zi
+
             self._sos = _guard_sos(t - self._t, self.cutoff)
             if self._sos is None:
                 self.cutoff = 0.0
-            else:
-                zi = sosfilt_zi(self._sos)
-                self._z = zi[:, :, None] * self._first[None, None, :]
-                _, self._z = sosfilt(self._sos, self._first[None, :], axis=0, zi=self._z)
+                self._z = np.zeros(0)
+                return x
+            self._z = sosfilt_zi(self._sos)[0][:, None] * self._first[None, :]
+            self._step(self._first)  # the first sample, as the series filter sees it
         if self._sos is None:
             return x
-        y, self._z = sosfilt(self._sos, x[None, :], axis=0, zi=self._z)
-        return y[0]
+        return self._step(x)
+
+    def _step(self, x: np.ndarray) -> np.ndarray:
+        b0, b1, b2, _, a1, a2 = self._sos[0]
+        z = self._z
+        y = b0 * x + z[0]
+        z[0] = b1 * x - a1 * y + z[1]
+        z[1] = b2 * x - a2 * y
+        return y
 
 
 def sliding_mean(s: ArrayLike, x: ArrayLike, window: float = SLIDING_WINDOW,
