@@ -80,7 +80,37 @@ def _summary_line(summary: dict) -> str:
         fmt("inner_leading_normal_force", ".0f", " N"),
         fmt("simulated_time_s", ".3f", " s") + ", " + fmt("wall_time_s", ".1f", " s")
         + ", " + fmt("real_time_factor", ".3f", ""),
+        *_assessment_lines(summary),
     ])
+
+
+def _assessment_lines(summary: dict) -> list[str]:
+    """Cant deficiency, the largest Y/Q against its Nadal limit, the guiding force and the
+    polygon order of summary.json (issue 14), where the run has them."""
+    lines = []
+    design = summary.get("track_design") or {}
+    if design:
+        lines.append(f"cant_deficiency = {design['cant_deficiency_m'] * 1e3:.1f} mm, "
+                     f"uncompensated lateral acceleration = "
+                     f"{design['uncompensated_lateral_acceleration_m_s2']:.3f} m/s^2")
+    wheels = (summary.get("assessment") or {}).get("wheels") or {}
+    rated = [(w, v) for w, v in wheels.items() if v.get("yq_max") is not None]
+    if rated:
+        wheel, v = max(rated, key=lambda wv: wv[1]["yq_max"])
+        nadal = v.get("nadal_min")
+        lines.append(f"yq_max = {v['yq_max']:.3f} ({wheel}; Nadal limit "
+                     f"{'n/a' if nadal is None else format(nadal, '.3f')})")
+    axles = (summary.get("assessment") or {}).get("axles") or {}
+    if "leading" in axles:
+        lines.append(f"guiding_force_leading max |sum Y| = "
+                     f"{axles['leading']['guiding_force_max_abs_N']:.0f} N")
+    poly = summary.get("polygon") or {}
+    if poly:
+        pred = poly.get("predicted_order_eq24")
+        lines.append(f"polygon {poly['wheel']}: dominant order {poly['dominant_order']}, eq. (24) "
+                     f"{'n/a' if pred is None else format(pred, '.1f')} "
+                     f"(`trambogie polygon` for the spectrum)")
+    return lines
 
 
 def run(args) -> int:
