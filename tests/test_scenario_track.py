@@ -47,7 +47,7 @@ def _one_line_error(action, *fragments: str) -> None:
 
 def test_unknown_profile_file_names_key_and_file(tmp_path):
     path = _scenario_file(tmp_path, '[profiles]\nwheel_profile_left = "no_such_wheel.prw"\n')
-    _one_line_error(load_scenario(path).profiles, str(path), "'wheel_profile_left'",
+    _one_line_error(lambda: load_scenario(path), str(path), "'wheel_profile_left'",
                     "no_such_wheel.prw")
 
 
@@ -59,7 +59,7 @@ def test_unknown_spectrum_names_key_and_file(tmp_path):
 def test_malformed_irregularity_file_names_key_and_file(tmp_path):
     (tmp_path / "survey.csv").write_text("s,alignment,bogus\n0,0,0\n1,0.001,0\n")
     path = _scenario_file(tmp_path, '[irregularities]\nirregularity_file = "survey.csv"\n')
-    _one_line_error(load_scenario(path).track, "'irregularity_file'", "survey.csv", "bogus")
+    _one_line_error(lambda: load_scenario(path), "'irregularity_file'", "survey.csv", "bogus")
 
 
 # ---- the traction body on the canted track ----------------------------------------------------
@@ -319,9 +319,8 @@ def test_guard_filter_streaming_equals_the_series_filter():
 def test_cant_ramp_under_the_vehicle_start_is_refused(tmp_path):
     """A cant run-out reaching back under the vehicle at t = 0 is a one-line error naming
     the key (the static equilibrium is found on level track)."""
-    sc = load_scenario(HEADLINE, ("cant=0.05", "cant_run_out=13"))
     with pytest.raises(ParameterError, match="'cant_run_out' = 13.0 m: the cant ramp would begin"):
-        sc.track()
+        load_scenario(HEADLINE, ("cant=0.05", "cant_run_out=13"))
 
 
 def test_cycle_energy_metric_recovers_a_linear_contact_damping():

@@ -702,7 +702,12 @@ def _load_scenario(path: str | Path, overrides: tuple[str, ...]) -> Scenario:
     in_file = _model_overrides(settings.model_overrides, bogie.BogieParams, source)
     model = load(bogie.BogieParams, model_path, in_file + routed["model"])
     name = settings.name or path.stem
-    return Scenario(name, path, settings, contact, model_path, model, tuple(overrides))
+    scenario = Scenario(name, path, settings, contact, model_path, model, tuple(overrides))
+    # the files the scenario names are read now, so that a bad one stops before any run
+    scenario.track()
+    if not scenario.builtin_profiles:
+        scenario.profiles()
+    return scenario
 
 
 def _model_overrides(items: tuple[str, ...], model_cls: type,
