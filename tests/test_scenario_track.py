@@ -152,10 +152,13 @@ def test_provoked_flange_climb_stops_with_the_criterion(tmp_path):
 @pytest.mark.slow
 def test_balanced_cant_gives_zero_deficiency_and_symmetric_loads(tmp_path):
     """At the balanced speed V = sqrt(g R D / e) of a 50 mm cant the cant deficiency is zero
-    (closed form) and the quasi-static wheel loads of inner and outer wheels agree; without
-    cant at the same speed the outer wheels carry more by about 2 m a_q h / (2b) per
-    wheelset.  Tolerance: the flange and creep forces' roll moments about the rail heads
-    (lateral forces of ~10 kN at rail level) shift Q by a few per cent either way."""
+    (closed form) and the quasi-static loads of the inner and outer wheels agree within 5 %:
+    what remains is the roll moment of the flange and creep forces (lateral forces of ~10 kN
+    at rail level; measured 2.8 %).  Without cant at the same speed the outer wheels carry
+    more (measured 3.3 %).  The difference is far below the 4.7 % that the whole vehicle's
+    centrifugal force a_q Σm h/(g b Σm) would shift: the prescribed traction body's stiff
+    lateral and roll bushing carries most of the car body's lateral load (a property of the
+    model, issue-14 report)."""
     cant, radius = 0.05, 25.0
     v = float(equilibrium_speed(radius, cant, 1.5))
     assert v == pytest.approx(math.sqrt(GRAVITY * radius * cant / 1.5), rel=1e-12)
