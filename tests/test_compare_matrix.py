@@ -1,15 +1,16 @@
-"""`trambogie compare` on the full matrix of the shipped curve-entry variants (issue 10 §4):
-the baseline, the axle bending stiffness EI × 0.8, 1.5, 4 (the raw EI factor until the c_A
-variants of issue 10 §3 exist), Polach A = 0.2, 0.46, and the exploratory table1_modal
-bogie, each with its full 8 s curve entry.
+"""`trambogie compare` on the matrix of the shipped curve-entry variants (issue 10 §4): the
+calibrated baseline (tram_bogie_table1), the paper's c_A × 1.5 (section scale solved for,
+issue 10 §3; × 0.8 and × 4 cannot be reached by this structure and are refused when built),
+Polach A = 0.2, 0.46, and the generic bogie, each with its full 8 s curve entry.
 
-About 25 min CPU today (7 × a 60 s reduction and a 2-4 min run): slow-marked.  Set
-TRAMBOGIE_COMPARE_MATRIX_DIR to a directory of an earlier matrix comparison to check it with
-``--resume`` (its finished stages are reused, what is missing is run).
+About 10 min CPU (5 × a 20-60 s reduction and an 8 s run at real-time factor ~0.8, the
+c_A solve's reductions on top): slow-marked.  Set TRAMBOGIE_COMPARE_MATRIX_DIR to a
+directory of an earlier matrix comparison to check it with ``--resume`` (its finished stages
+are reused, what is missing is run).
 
 Every row is checked against its stages' files and the libraries (tests/compare_checks.py);
 across the matrix: A changes only the contact, so the reduced structure stays and the creep
-coefficient follows Polach's falling friction; EI changes the structure only.
+coefficient follows Polach's falling friction; c_A × 1.5 changes the structure only.
 """
 
 from __future__ import annotations
@@ -27,10 +28,9 @@ from trambogie.cli import main
 
 pytestmark = pytest.mark.slow
 
-MATRIX = ["baseline=curve_entry_r25_4ms", "EI x 0.8=curve_entry_r25_4ms_axle0.8",
-          "EI x 1.5=curve_entry_r25_4ms_axle1.5", "EI x 4=curve_entry_r25_4ms_axle4",
+MATRIX = ["baseline=curve_entry_r25_4ms", "cA x 1.5=curve_entry_r25_4ms_cA1.5",
           "A 0.2=curve_entry_r25_4ms_A0.2", "A 0.46=curve_entry_r25_4ms_A0.46",
-          "table1_modal=curve_entry_r25_4ms_table1_modal"]
+          "generic=curve_entry_r25_4ms_generic"]
 
 
 @pytest.fixture(scope="module")
@@ -70,12 +70,26 @@ def test_friction_variants_change_the_creep_not_the_structure(matrix):
 
 
 def test_stiffer_axle_raises_mode_1(matrix):
-    # EI enters the structure: the detailed mode 1 (least damped in-phase mode at the inner
-    # contact) rises monotonically with EI (how much is the bogie's measured property: +2 %
-    # for x 1.5 on the generic bogie, notes on Table 1's modes).  The reduction's mode 1 is
-    # not used: for EI x 4 its two modes of largest 1/m are others (the row's warning).
-    f = [matrix[n]["detailed_linear"]["mode1"]["frequency_hz"]
-         for n in ("EI x 0.8", "baseline", "EI x 1.5", "EI x 4")]
-    assert f == sorted(f)
-    for name in ("EI x 0.8", "baseline", "EI x 1.5"):
-        assert matrix[name]["warnings"] == [], name
+    # c_A x 1.5 (section scale solved for) enters the structure only: the reduced c_A is
+    # 1.5 x the baseline's, and the detailed mode 1 rises (the minimal model: 48.4 -> 57.9 Hz
+    # for c_A x 1.5 at fixed masses; the detailed structure's other members make it less,
+    # but it must rise).  5 %: the solve reaches x 1.494 on the exact modal decomposition
+    # (trambogie/bogie/calibrate.py), while compare's rational fit splits the stiffened
+    # bogie's 114-125 Hz hub/rim cluster into mode 2 differently (measured x 1.56).
+    base, stiff = matrix["baseline"], matrix["cA x 1.5"]
+    assert stiff["reduced_parameters"]["cA"] == pytest.approx(
+        1.5 * base["reduced_parameters"]["cA"], rel=0.05)
+    assert (stiff["detailed_linear"]["mode1"]["frequency_hz"]
+            > base["detailed_linear"]["mode1"]["frequency_hz"])
+
+
+def test_the_linearised_mode_1_predicts_the_generic_runs_decay(matrix):
+    # Independent methods on the full 8 s run of the generic bogie (decaying): the eigenvalue
+    # of the linearisation 0.5 s into the curve against the decay fitted to the run's
+    # band-passed envelope.  10 %: the operating point drifts after 0.5 s
+    # (tests/test_reduction_bogie.py); the fit window spans several beat periods of the
+    # in-phase pair here, unlike the shortened runs of tests/test_compare_run.py.
+    row = matrix["generic"]
+    assert row["detailed_self_excited"] is False
+    assert row["detailed_growth_rate"] == pytest.approx(
+        row["detailed_linear"]["mode1"]["growth_rate_per_s"], rel=0.10)

@@ -1,12 +1,11 @@
 """`trambogie compare` on two deciding variants with shortened runs (the CI test of issue 10).
 
-The generic bogie (its detailed run decays) and the exploratory table1_modal variant (its
-detailed run self-excites), each entering the curve at 0.5 s and run to 1.8 s with 0.5 s
-analysis windows and the frequency search from 30 Hz (a 1.3 s record after the entry would
-otherwise pick the entry's quasi-static transient near 13 Hz).  One comparison, two stages
-in parallel: about 4 min CPU today with the resume and interrupt tests (the reductions'
-receptance fits alone take 45 s each, whatever the model's speed) - slow-marked.  The
-checks compare every reported number with the file its stage wrote and
+The generic bogie (its detailed run decays) and the headline scenario's calibrated bogie
+(tram_bogie_table1: its detailed run self-excites), each entering the curve at 0.5 s and run
+to 1.8 s with 0.5 s analysis windows and the frequency search from 30 Hz (a 1.3 s record
+after the entry would otherwise pick the entry's quasi-static transient near 13 Hz).  One
+comparison, two stages in parallel: about 4 min CPU with the resume and interrupt tests
+(slow-marked).  The checks compare every reported number with the file its stage wrote and
 with the libraries that compute it (tests/compare_checks.py); the resume and interrupt tests
 reuse the same directory.
 """
@@ -28,7 +27,7 @@ from trambogie.cli import main
 
 pytestmark = pytest.mark.slow
 
-VARIANTS = ["curve_entry_r25_4ms", "curve_entry_r25_4ms_table1_modal"]
+VARIANTS = ["curve_entry_r25_4ms_generic", "curve_entry_r25_4ms"]
 SHORT = ["--set", "curve_entry_time=0.5", "--set", "t_end=1.8", "--set", "steady_window=0.5",
          "--set", "curve_length=10", "--set", "f_min=30"]
 
@@ -74,8 +73,11 @@ def test_progress_was_shown_per_stage(compared):
 def test_the_linearised_mode_1_predicts_the_runs_decay(compared):
     # Independent methods on the generic bogie: the eigenvalue of the linearisation 0.5 s
     # into the curve against the decay fitted to the run's band-passed envelope.  Measured
-    # -1.90 against -1.88 1/s; the operating point still drifts (-1.90 at 0.5 s, -1.83 at
-    # 2 s, tests/test_reduction_bogie.py), so 10 %.
+    # -2.91 against -2.66 1/s (axle damping applied).  10 %: the operating point still
+    # drifts after 0.5 s (tests/test_reduction_bogie.py), and this shortened record's fit
+    # window (0.45 s) is shorter than the beat period of the leading and trailing axles'
+    # in-phase pair (< 1 Hz apart), which modulates the envelope (on the full 8 s run the
+    # fit and the eigenvalue agree within 3 %, tests/test_compare_matrix.py).
     base = compared[0]["variants"][0]
     assert base["detailed_self_excited"] is False
     assert base["detailed_growth_rate"] == pytest.approx(
@@ -86,17 +88,19 @@ def test_the_linearised_mode_1_predicts_the_runs_decay(compared):
 
 
 @pytest.mark.design
-def test_the_two_variants_decide_differently_and_the_pair_is_the_reason(compared):
-    # Regression of the measured verdicts (not a validation): the generic run decays, the
-    # table1_modal run self-excites in the trailing axle's member of the in-phase pair, which
-    # the 2-DOF reduction combines with its decaying partner; the reduced minimal model of
-    # both is stable.
-    base, modal = compared[0]["variants"]
-    assert base["detailed_self_excited"] is False and modal["detailed_self_excited"] is True
-    assert base["agree"] is True and modal["agree"] is False
-    kinds = [f["kind"] for f in modal["disagreement"]["findings"]]
-    assert "near-degenerate pair" in kinds
-    assert modal["disagreement"]["element"] == ["contact_trailing_right"]
+def test_the_two_variants_decide_differently_and_the_budget_says_why(compared):
+    # Regression of the measured verdicts (not a validation): the generic run decays and its
+    # reduced minimal model is stable (agree); the calibrated bogie's run self-excites
+    # (linearised mode 1 +0.41 1/s) while its reduced minimal model, with the detailed
+    # contact's own creep coefficient (-3.7 kN s/m, not Table 1's -4.9), is stable: the
+    # budget names the outer trailing contact (-0.48 kN s/m), whose removal flips the sign,
+    # and the swap of the inner contact's creep damping for the minimal model's.
+    base, calibrated = compared[0]["variants"]
+    assert base["detailed_self_excited"] is False and calibrated["detailed_self_excited"] is True
+    assert base["agree"] is True and calibrated["agree"] is False
+    kinds = [f["kind"] for f in calibrated["disagreement"]["findings"]]
+    assert "elements" in kinds and "creep or structure" in kinds
+    assert calibrated["disagreement"]["element"] == ["contact_trailing_right"]
 
 
 def test_report_and_figures_are_written(compared):
@@ -121,7 +125,7 @@ def test_resume_reuses_every_stage(compared):
 
 
 def test_an_interrupted_comparison_keeps_the_finished_variant(compared):
-    # The table1_modal detailed stage is made unfinished and resumed in a subprocess, which
+    # The calibrated (headline) detailed stage is made unfinished and resumed in a subprocess, which
     # is interrupted (SIGINT, as Ctrl-C) once its run shows progress: it exits 130, the
     # generic variant's row stays complete, the run saves its samples as "interrupted" and
     # its stage stays unfinished for the next --resume.
