@@ -71,7 +71,7 @@ def test_benchmark_profiles_carry_their_licence_and_source():
 def test_names_resolve_from_any_directory(elsewhere):
     sc = load_scenario("curve_entry_r25_4ms_A0.2")  # a variant: extends its base file
     assert sc.path == SCENARIOS_DIR / "curve_entry_r25_4ms_A0.2.toml"
-    assert sc.model_path == (MODELS_DIR / "tram_bogie_generic.toml").resolve()
+    assert sc.model_path == (MODELS_DIR / "tram_bogie_table1.toml").resolve()
     assert sc.contact.A == 0.2
     assert load_minimal("minimal_baseline") == load_minimal()
     assert read_profile("MBench_S1002_v3.prw").kind == "wheel"
@@ -80,13 +80,13 @@ def test_names_resolve_from_any_directory(elsewhere):
 
 def test_a_file_in_the_working_directory_wins(elsewhere):
     text = (SCENARIOS_DIR / "curve_entry_r25_4ms.toml").read_text()
-    assert '"../models/tram_bogie_generic.toml"' in text
+    assert '"../models/tram_bogie_table1.toml"' in text
     # a user's own copy: its model given by name, since ../models is not beside it
-    mine = text.replace('"../models/tram_bogie_generic.toml"', '"tram_bogie_generic"')
+    mine = text.replace('"../models/tram_bogie_table1.toml"', '"tram_bogie_table1"')
     (elsewhere / "curve_entry_r25_4ms").write_text(mine.replace("speed = 4.0 ", "speed = 3.0 "))
     sc = load_scenario("curve_entry_r25_4ms")
     assert sc.path == Path("curve_entry_r25_4ms") and sc.settings.speed == 3.0
-    assert sc.model_path == (MODELS_DIR / "tram_bogie_generic.toml").resolve()
+    assert sc.model_path == (MODELS_DIR / "tram_bogie_table1.toml").resolve()
     # a variant of a shipped scenario, extending it by name
     (elsewhere / "slow.toml").write_text('extends = "curve_entry_r25_4ms_quick"\n'
                                          "[running]\nspeed = 2.0\n")

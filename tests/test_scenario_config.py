@@ -14,7 +14,7 @@ from trambogie.scenario import load_scenario
 from trambogie.scenario.config import dump_toml
 
 SCENARIO = shipped_file("scenarios", "curve_entry_r25_4ms")
-MODEL = shipped_file("models", "tram_bogie_generic")
+MODEL = shipped_file("models", "tram_bogie_table1")  # the headline scenario's model
 
 
 def _write(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
@@ -25,7 +25,7 @@ def _write(tmp_path: Path, text: str, name: str = "s.toml") -> Path:
 
 def _variant(tmp_path: Path, old: str, new: str) -> Path:
     """The shipped scenario with one line changed, its model path made absolute."""
-    text = SCENARIO.read_text().replace('"../models/tram_bogie_generic.toml"', f'"{MODEL}"')
+    text = SCENARIO.read_text().replace('"../models/tram_bogie_table1.toml"', f'"{MODEL}"')
     assert old in text
     return _write(tmp_path, text.replace(old, new, 1))
 
@@ -81,7 +81,7 @@ def test_file_errors_name_key_and_file(tmp_path, old, new, pattern):
 def test_model_path_relative_to_scenario_file_and_missing_model(tmp_path):
     (tmp_path / "models").mkdir()
     (tmp_path / "models" / "bogie.toml").write_text(MODEL.read_text())
-    text = SCENARIO.read_text().replace("../models/tram_bogie_generic.toml", "models/bogie.toml")
+    text = SCENARIO.read_text().replace("../models/tram_bogie_table1.toml", "models/bogie.toml")
     (tmp_path / "sub").mkdir()
     path = _write(tmp_path, text.replace("models/bogie.toml", "../models/bogie.toml"),
                   "sub/s.toml")

@@ -26,6 +26,7 @@ from trambogie.scenario.runner import build_model, run_scenario, settled_in_curv
 from trambogie.track_cant import GRAVITY, equilibrium_speed
 
 HEADLINE = "curve_entry_r25_4ms"
+GENERIC = "curve_entry_r25_4ms_generic"  # the provoked flange climb was measured on it
 FILE_PROFILES = ("wheel_profile=generic_tram_wheel.prw", "rail_profile=generic_grooved_rail.prr")
 
 
@@ -131,11 +132,13 @@ def test_profile_files_same_static_loads():
 
 # ---- runs -----------------------------------------------------------------------------------
 def test_provoked_flange_climb_stops_with_the_criterion(tmp_path):
-    """High constant friction (μ = 0.8, no friction decrease: A = 1) in the R = 25 m curve:
+    """High constant friction (μ = 0.8, no friction decrease: A = 1) in the R = 25 m curve
+    (generic bogie: the band where the 2 m criterion fires before the 10 mm lift, μ ≈
+    0.78-0.82, was measured on it):
     the outer leading wheel's Y/Q (20 Hz filtered) exceeds Nadal's 0.61 for 70° and μ = 0.8
     (against 1.22 at μ = 0.35) and stays above it; the guard stops the run after 2 m of
     travel as "flange_climb", before the wheel has lifted 10 mm (the lift threshold)."""
-    sc = load_scenario(HEADLINE, ("mu0=0.8", "A=1.0"), duration=3.0)
+    sc = load_scenario(GENERIC, ("mu0=0.8", "A=1.0"), duration=3.0)
     outcome = run_scenario(sc, tmp_path / "climb", flush_interval=None)
     assert outcome.status == "flange_climb", outcome.message
     assert outcome.message.startswith("flange climb: wheel leading_right Y/Q above the Nadal limit")
