@@ -73,11 +73,11 @@ def test_progress_was_shown_per_stage(compared):
 def test_the_linearised_mode_1_predicts_the_runs_decay(compared):
     # Independent methods on the generic bogie: the eigenvalue of the linearisation 0.5 s
     # into the curve against the decay fitted to the run's band-passed envelope.  Measured
-    # -2.91 against -2.66 1/s (axle damping applied).  10 %: the operating point still
-    # drifts after 0.5 s (tests/test_reduction_bogie.py), and this shortened record's fit
-    # window (0.45 s) is shorter than the beat period of the leading and trailing axles'
-    # in-phase pair (< 1 Hz apart), which modulates the envelope (on the full 8 s run the
-    # fit and the eigenvalue agree within 3 %, tests/test_compare_matrix.py).
+    # -2.91 against -2.66 1/s here (axle damping applied), -2.94 against -2.66 on the full
+    # 8 s run (tests/test_compare_matrix.py).  10 %: the operating point still drifts after
+    # 0.5 s (tests/test_reduction_bogie.py), and the fit window holds the beat of the
+    # leading and trailing axles' in-phase pair (< 1 Hz apart); the gap is the same on the
+    # short and the full record, so it is the linearisation point, not the record length.
     base = compared[0]["variants"][0]
     assert base["detailed_self_excited"] is False
     assert base["detailed_growth_rate"] == pytest.approx(
