@@ -127,6 +127,40 @@ def test_axle_forces_are_objective_and_consistent():
         assert np.max(np.abs(-(plus - minus) / 2e-6 - jac_k[:, k])) < 1e-3 * scale
 
 
+@pytest.mark.parametrize("damping_stiffness", [False, True], ids=["floating_frame", "damping_only"])
+def test_provider_sparse_forces_are_the_dense_ones(damping_stiffness):
+    # The provider's compressed-row product S (alpha d + t d_dot) against the dense
+    # -T^T (K d + D T q_dot) of axle_force_nb for two axles in one call, on a chain's sparse
+    # (block-tridiagonal) S with zero blocks: same forces to round-off (1e-12 relative),
+    # for the floating-frame axle (K = S, D = t S) and the damping-only one (K = 0, D = t S).
+    reference, frame, _, _ = _axle()
+    n = reference.shape[0]
+    rng = np.random.default_rng(4)
+    K = np.zeros((6 * n, 6 * n))
+    for i in range(n - 1):  # element i couples nodes i and i + 1
+        A = rng.standard_normal((12, 12))
+        K[6 * i:6 * i + 12, 6 * i:6 * i + 12] += A @ A.T * 1e6
+    t = 2e-4
+    zero = np.zeros_like(K)
+    axle = (ak.FloatingFrameAxle(reference, frame, zero, t, damping_stiffness=K)
+            if damping_stiffness else ak.FloatingFrameAxle(reference, frame, K, t))
+    both = ak.FloatingFrameAxle.combine([axle, axle])
+    assert both.values.shape[1] < 0.5 * (6 * (n - 1))**2  # the sparse path is taken
+    keep = [k for k in range(6 * n) if k // 6 != frame]
+    Kr = K[np.ix_(keep, keep)]
+    Kdense = np.zeros_like(Kr) if damping_stiffness else Kr
+    q = 1e-4 * rng.standard_normal(12 * n)
+    q[5::6] += 0.9  # the axles yawed
+    qt = rng.standard_normal(12 * n)
+    out = np.zeros(12 * n)
+    both.force(q, qt, out)
+    for k in range(2):
+        sl = slice(6 * n * k, 6 * n * (k + 1))
+        expected = np.zeros(6 * n)
+        ak.axle_force_nb(q[sl], qt[sl], reference, frame, Kdense, t * Kr, True, expected)
+        assert np.max(np.abs(out[sl] - expected)) < 1e-12 * np.max(np.abs(expected))
+
+
 def test_rim_contact_jacobian_against_differences_of_the_forces():
     # The compiled central-difference Jacobian of the four rims' generalized contact forces
     # (steps 1e-8 m/rad and 1e-6 m/s, rad/s) against differences with 10x larger steps,

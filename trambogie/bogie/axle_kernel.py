@@ -30,6 +30,12 @@ The axle may be straight or a portal (legs, stubs and crossbeam, each element wi
 axes and section): K is assembled in global axes, and the node rotations θ_i are global
 rotation vectors relative to each node's reference, so the nodes' own frames do not enter.
 
+Both axle models have K = α S and D = t S (floating frame: S = K, α = 1; the geometrically
+exact axle's damping: α = 0), so the forces are one product S (α d + t ḋ), taken over S's
+compressed rows: a chain couples each node with its neighbours only (measured on the
+calibrated portal bogie's two 11-node axles: 16.8 µs per call with two dense products,
+6.9 µs with one sparse one).
+
 Element stiffness: the exact 12×12 matrix of a prismatic shear-deformable (Timoshenko)
 element (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, sec. 5.6) with
 Φ = 12 EI / (k G A L²), exact for end loads, so the beam's static compliance between its
@@ -208,31 +214,34 @@ def deformation_nb(q, reference, frame):
 
 
 @njit(cache=True)
-def axle_force_nb(q, qt, reference, frame, K, D, damped, out):
-    """Generalized elastic and damping forces Q = -Tᵀ (K d + D T q̇) into ``out`` (6n,),
-    with T applied by its block structure (module docstring) instead of as a matrix:
-    scalar 3×3 products only, no temporaries (a dense T cost ~10 µs per axle)."""
+def reference_rotations_nb(reference):
+    """Rotation matrices (n, 3, 3) of the nodes' reference angles (constant: computed once)."""
     n = reference.shape[0]
-    nd = NODE_COORDINATES * (n - 1)
-    R = np.empty((n, 3, 3))
-    G = np.empty((n, 3, 3))
     R0 = np.empty((n, 3, 3))
+    for i in range(n):
+        R0[i], _ = rotation_and_g_nb(reference[i, 3], reference[i, 4], reference[i, 5])
+    return R0
+
+
+@njit(cache=True)
+def _frame_kinematics_nb(q, qt, reference, R0, frame, damped, d, dd, r, R, G, RF):
+    """Deformation ``d`` and its rate ``dd`` (6(n-1),) in the floating frame, the node
+    offsets from the frame node ``r`` (n, 3), node rotations ``R`` and ``G`` (n, 3, 3) and
+    the frame's rotation ``RF`` (3, 3), all filled in place (module docstring); T applied by
+    its block structure instead of as a matrix: scalar 3×3 products only, no temporaries (a
+    dense T cost ~10 µs per axle)."""
+    n = reference.shape[0]
     for i in range(n):
         j = NODE_COORDINATES * i
         R[i], G[i] = rotation_and_g_nb(reference[i, 3] + q[j + 3], reference[i, 4] + q[j + 4],
                                      reference[i, 5] + q[j + 5])
-        R0[i], _ = rotation_and_g_nb(reference[i, 3], reference[i, 4], reference[i, 5])
     cf = NODE_COORDINATES * frame
-    RF = np.empty((3, 3))  # R_F = R_f R_f0^T
-    for a in range(3):
+    for a in range(3):  # R_F = R_f R_f0^T
         for b in range(3):
             RF[a, b] = (R[frame, a, 0] * R0[frame, b, 0] + R[frame, a, 1] * R0[frame, b, 1]
                         + R[frame, a, 2] * R0[frame, b, 2])
     wf = np.empty(3)  # frame angular velocity (global)
     _angular_velocity(G[frame], qt, cf, wf)
-    d = np.empty(nd)
-    dd = np.zeros(nd)
-    r = np.empty((n, 3))
     M = np.empty((3, 3))
     wi = np.empty(3)
     rel = np.empty(3)
@@ -268,16 +277,15 @@ def axle_force_nb(q, qt, reference, frame, K, D, damped, out):
                 dd[row + 3 + a] = (RF[0, a] * (wi[0] - wf[0]) + RF[1, a] * (wi[1] - wf[1])
                                    + RF[2, a] * (wi[2] - wf[2]))
         row += NODE_COORDINATES
-    f = np.empty(nd)
-    for a in range(nd):
-        acc = 0.0
-        for b in range(nd):
-            acc += K[a, b] * d[b]
-            if damped:
-                acc += D[a, b] * dd[b]
-        f[a] = acc
+
+
+@njit(cache=True)
+def _generalized_forces_nb(f, r, RF, G, frame, out):
+    """Q = -Tᵀ f into ``out`` (6n,) from the deformation forces ``f`` (6(n-1),)."""
+    n = r.shape[0]
     for k in range(out.shape[0]):
         out[k] = 0.0
+    cf = NODE_COORDINATES * frame
     fu = np.empty(3)  # R_F f_u, R_F f_theta (global)
     ft = np.empty(3)
     m = np.empty(3)  # r x fu + ft: moment about the frame node (global)
@@ -298,6 +306,57 @@ def axle_force_nb(q, qt, reference, frame, K, D, damped, out):
 
 
 @njit(cache=True)
+def _work_arrays(n):
+    nd = NODE_COORDINATES * (n - 1)
+    return (np.empty(nd), np.zeros(nd), np.zeros((n, 3)), np.empty((n, 3, 3)),
+            np.empty((n, 3, 3)), np.empty((3, 3)))
+
+
+@njit(cache=True)
+def axle_force_nb(q, qt, reference, frame, K, D, damped, out):
+    """Generalized elastic and damping forces Q = -Tᵀ (K d + D T q̇) into ``out`` (6n,)
+    for any K and D (6(n-1), 6(n-1)) - the dense form, against which the sparse
+    :func:`axle_force_csr_nb` the solver uses is tested."""
+    n = reference.shape[0]
+    nd = NODE_COORDINATES * (n - 1)
+    d, dd, r, R, G, RF = _work_arrays(n)
+    _frame_kinematics_nb(q, qt, reference, reference_rotations_nb(reference), frame, damped,
+                         d, dd, r, R, G, RF)
+    f = np.empty(nd)
+    for a in range(nd):
+        acc = 0.0
+        for b in range(nd):
+            acc += K[a, b] * d[b]
+            if damped:
+                acc += D[a, b] * dd[b]
+        f[a] = acc
+    _generalized_forces_nb(f, r, RF, G, frame, out)
+
+
+@njit(cache=True)
+def axle_force_csr_nb(q, qt, reference, R0, frame, indptr, indices, S, alpha, tau, out):
+    """Q = -Tᵀ S (α d + τ ḋ) into ``out`` (6n,): the forces of K = α S and proportional
+    damping D = τ S, with S (6(n-1), 6(n-1)) in compressed rows (``indptr``, ``indices``,
+    values ``S``) - one sparse product instead of two dense ones (a chain's S couples a node
+    with its neighbours only: ~18 of 60 entries per row of a portal axle) - and the
+    reference rotations ``R0`` (:func:`reference_rotations_nb`) given."""
+    n = reference.shape[0]
+    nd = NODE_COORDINATES * (n - 1)
+    d, dd, r, R, G, RF = _work_arrays(n)
+    _frame_kinematics_nb(q, qt, reference, R0, frame, tau > 0.0, d, dd, r, R, G, RF)
+    e = np.empty(nd)
+    for a in range(nd):
+        e[a] = alpha * d[a] + tau * dd[a]
+    f = np.empty(nd)
+    for a in range(nd):
+        acc = 0.0
+        for k in range(indptr[a], indptr[a + 1]):
+            acc += S[k] * e[indices[k]]
+        f[a] = acc
+    _generalized_forces_nb(f, r, RF, G, frame, out)
+
+
+@njit(cache=True)
 def axle_jacobian_nb(q, reference, frame, K, D, f_ode2, f_ode2_t, out):
     """f_ODE2 Tᵀ K T + f_ODE2_t Tᵀ D T into ``out`` (6n, 6n) (ObjectGenericODE2 sign)."""
     _, T = deformation_nb(q, reference, frame)
@@ -305,14 +364,15 @@ def axle_jacobian_nb(q, reference, frame, K, D, f_ode2, f_ode2_t, out):
 
 
 @njit(cache=True)
-def axles_force_nb(q, qt, references, frames, Ks, Ds, damped, out):
-    """:func:`axle_force_nb` for several axles of equal node count, one after the other
-    in ``q`` (one compiled call for all)."""
+def axles_force_nb(q, qt, references, R0s, frames, indptrs, indices, Ss, alpha, tau, out):
+    """:func:`axle_force_csr_nb` for several axles of equal node count, one after the
+    other in ``q`` (one compiled call for all; the rows of each axle's S padded to the
+    largest count of entries)."""
     size = NODE_COORDINATES * references.shape[1]
     for k in range(references.shape[0]):
         sl = slice(size * k, size * (k + 1))
-        axle_force_nb(q[sl], qt[sl], references[k], frames[k], Ks[k], Ds[k], damped,
-                      out[sl])
+        axle_force_csr_nb(q[sl], qt[sl], references[k], R0s[k], frames[k], indptrs[k],
+                          indices[k], Ss[k], alpha, tau, out[sl])
 
 
 class FloatingFrameAxle:
@@ -338,35 +398,54 @@ class FloatingFrameAxle:
         n = reference.shape[0]
         keep = np.array([k for k in range(NODE_COORDINATES * n)
                          if k // NODE_COORDINATES != frame])
-        Kd = K if damping_stiffness is None else damping_stiffness
-        self._set([reference], [int(frame)], [K[np.ix_(keep, keep)]],
-                  [damping_time * Kd[np.ix_(keep, keep)]], damping_time)
+        # both cases are K = alpha S, D = t S: S = K (alpha 1) or the damping's (alpha 0)
+        alpha, S = 1.0, K
+        if damping_stiffness is not None:
+            if np.any(K):
+                raise ValueError("FloatingFrameAxle: damping_stiffness is for an axle whose "
+                                 "elasticity is elsewhere (K zero)")
+            alpha, S = 0.0, damping_stiffness
+        self._set([reference], [int(frame)], [S[np.ix_(keep, keep)]], alpha, damping_time)
 
-    def _set(self, references, frames, Ks, Ds, damping_time: float) -> None:
+    def _set(self, references, frames, Ss, alpha: float, damping_time: float) -> None:
         self.references = np.ascontiguousarray(references)
+        self.R0s = np.ascontiguousarray([reference_rotations_nb(r) for r in self.references])
         self.frames = np.array(frames, dtype=np.int64)
-        self.Ks = np.ascontiguousarray(Ks)
-        self.damping_time = damping_time
-        self.Ds = np.ascontiguousarray(Ds)
-        self.damped = damping_time > 0.0
+        self.Ss = np.ascontiguousarray(Ss)
+        self.alpha = float(alpha)
+        self.damping_time = float(damping_time)
+        self.Ks = self.alpha * self.Ss
+        self.Ds = self.damping_time * self.Ss
         self.nodes_per_axle = self.references.shape[1]
         self.size = NODE_COORDINATES * self.nodes_per_axle * self.references.shape[0]
+        # compressed rows of each S, padded to the largest number of entries
+        rows = [np.nonzero(S) for S in self.Ss]
+        width = max(len(r) for r, _ in rows)
+        nd = self.Ss.shape[1]
+        self.indptr = np.zeros((len(rows), nd + 1), dtype=np.int64)
+        self.indices = np.zeros((len(rows), width), dtype=np.int64)
+        self.values = np.zeros((len(rows), width))
+        for k, (r, c) in enumerate(rows):
+            self.indptr[k, 1:] = np.cumsum(np.bincount(r, minlength=nd))
+            self.indices[k, :len(c)] = c
+            self.values[k, :len(c)] = self.Ss[k][r, c]
 
     @classmethod
     def combine(cls, axles: list[FloatingFrameAxle]) -> FloatingFrameAxle:
         """One provider for the axles' nodes, in the given order."""
-        if len({a.nodes_per_axle for a in axles}) != 1 or len({a.damping_time for a in axles}) != 1:
-            raise ValueError("FloatingFrameAxle.combine: axles must have the same node count "
-                             "and damping")
+        if (len({a.nodes_per_axle for a in axles}) != 1
+                or len({(a.alpha, a.damping_time) for a in axles}) != 1):
+            raise ValueError("FloatingFrameAxle.combine: axles must have the same node count, "
+                             "model and damping")
         out = cls.__new__(cls)
         out._set([r for a in axles for r in a.references], [f for a in axles for f in a.frames],
-                 [k for a in axles for k in a.Ks], [d for a in axles for d in a.Ds],
-                 axles[0].damping_time)
+                 [k for a in axles for k in a.Ss], axles[0].alpha, axles[0].damping_time)
         return out
 
     def force(self, q: np.ndarray, qt: np.ndarray, out: np.ndarray) -> None:
         """Generalized forces of the nodes (6 per node) into ``out``."""
-        axles_force_nb(q, qt, self.references, self.frames, self.Ks, self.Ds, self.damped, out)
+        axles_force_nb(q, qt, self.references, self.R0s, self.frames, self.indptr, self.indices,
+                       self.values, self.alpha, self.damping_time, out)
 
     def jacobian(self, q: np.ndarray, qt: np.ndarray, f_ode2: float, f_ode2_t: float,
                  out: np.ndarray) -> None:
