@@ -21,7 +21,12 @@ Presets (``[solver] accuracy``):
   1e-2 N (within 0.005 1/s) while 5 and 10 N shifted it by +0.04 and +0.13 1/s (a stale
   Jacobian's one-iteration error acts as negative damping); the floating-frame axle moves
   the linearised 47 Hz mode by +0.05 % and its decay by +0.03 1/s and costs a few
-  µs per residual where the geometrically exact elements cost ~6 µs each.  Checked
+  µs per residual where the geometrically exact elements cost ~6 µs each; modified Newton
+  takes a new Jacobian when an iteration reduces the residual by less than a factor 0.2
+  (the reference: 0.5) - the same tolerances, so the same converged steps, reached in
+  fewer iterations: measured over 0.8 s of the headline curve entry (calibrated portal
+  bogie) 2.75 -> 2.26 iterations per step for 14 -> 25 Jacobians of ~1 ms each, -10 % CPU
+  (0.1: 2.23 iterations, 33 Jacobians; 0.8: 4.4 iterations).  Checked
   against the reference on the headline and the self-excited scenario by
   tests/test_bogie_speed_accuracy.py (README table).
 
@@ -134,8 +139,9 @@ class SolverSettings:
 
 PRESETS = {
     "reference": SolverSettings(step_size=1e-4, accuracy="reference"),
-    "fast": SolverSettings(step_size=5e-4, absolute_tolerance=1.0, axle_mesh="attachments",
-                           axle_model="floating_frame", accuracy="fast"),
+    "fast": SolverSettings(step_size=5e-4, absolute_tolerance=1.0, contractivity=0.2,
+                           axle_mesh="attachments", axle_model="floating_frame",
+                           accuracy="fast"),
 }
 DEFAULT_ACCURACY = "fast"
 
