@@ -7,6 +7,7 @@ Usage::
     python benchmarks/bench_curve_entry.py --full     # the whole scenario file (8 s)
     python benchmarks/bench_curve_entry.py --only fast --set step_size=2.5e-4 --profile 25
     python benchmarks/bench_curve_entry.py --only fast --baseline curve_entry_r25_4ms_generic
+    python benchmarks/bench_curve_entry.py --only fast --baseline curve_entry_r25_4ms_generic --repeat 5
 
 For each accuracy preset (``[solver] accuracy``, :mod:`trambogie.bogie.solver`) the
 scenario is run through :func:`trambogie.scenario.runner.run_scenario` as ``trambogie run``
@@ -28,6 +29,7 @@ import io
 import json
 import math
 import pstats
+import statistics
 import sys
 import tempfile
 import time
@@ -146,6 +148,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="also run this scenario's fast preset (same shortening and --set) "
                          "and print the real-time factors' ratio, measured in the same process "
                          "(e.g. the calibrated portal bogie against the generic one)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="with --baseline: run the scenario's and the baseline's fast preset "
+                         "N times each, alternately, and print the best and the median "
+                         "real-time factors and their ratios (a shared machine's load "
+                         "changes CPU time by up to 2x between runs)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
     args = ap.parse_args(argv)
     base = ([] if args.full else SHORT)
@@ -160,14 +167,25 @@ def main(argv: list[str] | None = None) -> int:
         if "fast" in results:  # the scenario again: load drifts on a shared machine
             again = run_once(args.scenario, base + ["accuracy=fast"] + args.overrides)
             results["fast_again"] = again
+    if args.baseline and args.repeat > 1:
+        results["repeated"] = _repeated(args.scenario, args.baseline,
+                                        base + ["accuracy=fast"] + args.overrides, args.repeat)
     if args.json:
         print(json.dumps({"calibration_cpu_s": cal, "runs": results}, indent=2))
     else:
         print(f"scenario: {Path(args.scenario).name} "
               f"{'(full)' if args.full else '(shortened: ' + ' '.join(SHORT) + ')'}"
               f"{' ' + ' '.join(args.overrides) if args.overrides else ''}")
-        for r in results.values():
-            _print(r)
+        for k, r in results.items():
+            if k != "repeated":
+                _print(r)
+        if "repeated" in results:
+            rep = results["repeated"]
+            for k in ("scenario", "baseline"):
+                print(f"{k} fast, {args.repeat} runs: real-time factor (CPU) best "
+                      f"{rep[k]['best']:.3f}, median {rep[k]['median']:.3f}")
+            print(f"ratio to the baseline: best {rep['ratio_best']:.3f}, median "
+                  f"{rep['ratio_median']:.3f} (CPU)")
         if "baseline_fast" in results and "fast" in results:
             b = results["baseline_fast"]["real_time_factor_cpu"]
             ratios = [results[k]["real_time_factor_cpu"] / b for k in ("fast", "fast_again")]
@@ -180,8 +198,24 @@ def main(argv: list[str] | None = None) -> int:
                   f"{fast['real_time_factor_wall'] / ref['real_time_factor_wall']:.2f} (wall)")
         print(f"calibration workload: {cal * 1e3:.1f} ms CPU; CPU per simulated second / "
               "calibration = " + ", ".join(
-                  f"{k} {1.0 / r['real_time_factor_cpu'] / cal:.0f}" for k, r in results.items()))
-    return 0 if all(r["status"] == "completed" for r in results.values()) else 1
+                  f"{k} {1.0 / r['real_time_factor_cpu'] / cal:.0f}" for k, r in results.items()
+                  if k != "repeated"))
+    return 0 if all(r["status"] == "completed" for k, r in results.items()
+                    if k != "repeated") else 1
+
+
+def _repeated(scenario: str, baseline: str, overrides: list[str], n: int) -> dict:
+    """Real-time factors (CPU) of ``scenario`` and ``baseline`` run alternately ``n`` times
+    each: best, median, all, and the ratios of the bests and of the medians."""
+    rtf: dict[str, list[float]] = {"scenario": [], "baseline": []}
+    for _ in range(n):
+        for key, path in (("scenario", scenario), ("baseline", baseline)):
+            rtf[key].append(run_once(path, overrides)["real_time_factor_cpu"])
+    out: dict = {k: {"best": max(v), "median": statistics.median(v), "all": v}
+                 for k, v in rtf.items()}
+    out["ratio_best"] = out["scenario"]["best"] / out["baseline"]["best"]
+    out["ratio_median"] = out["scenario"]["median"] / out["baseline"]["median"]
+    return out
 
 
 def _report_profile(profiler: cProfile.Profile, integration: float, top: int) -> None:
