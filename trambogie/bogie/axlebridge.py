@@ -470,9 +470,6 @@ def _lumped_masses(mbs, nodes, points, axes, sections, gravity: float) -> list[i
             nodeNumber=node, mass=float(m),
             inertia=[float(Jn[0, 0]), float(Jn[1, 1]), float(Jn[2, 2]), float(Jn[1, 2]),
                      float(Jn[0, 2]), float(Jn[0, 1])]))
-        if gravity:  # the body's centre of mass is its node: the weight is a node force
-            marker = mbs.AddMarker(eu.MarkerNodePosition(nodeNumber=node))
-            mbs.AddLoad(eu.LoadForceVector(markerNumber=marker,
-                                           loadVector=[0.0, 0.0, -float(m) * gravity]))
+        _gravity_load(mbs, body, gravity)
         bodies.append(body)
     return bodies

@@ -22,11 +22,12 @@ Presets (``[solver] accuracy``):
   Jacobian's one-iteration error acts as negative damping); the floating-frame axle moves
   the linearised 47 Hz mode by +0.05 % and its decay by +0.03 1/s and costs a few
   µs per residual where the geometrically exact elements cost ~6 µs each; modified Newton
-  takes a new Jacobian when an iteration reduces the residual by less than a factor 0.2
-  (the reference: 0.5) - the same tolerances, so the same converged steps, reached in
-  fewer iterations: measured over 0.8 s of the headline curve entry (calibrated portal
-  bogie) 2.75 -> 2.26 iterations per step for 14 -> 25 Jacobians of ~1 ms each, -10 % CPU
-  (0.1: 2.23 iterations, 33 Jacobians; 0.8: 4.4 iterations).  Checked
+  takes a new Jacobian when an iteration leaves more than 0.2 of the previous residual
+  (the reference: 0.5): the same tolerances, reached in fewer iterations - measured over
+  0.8 s of the headline curve entry (calibrated portal bogie) 2.75 -> 2.26 iterations per
+  step for 14 -> 25 Jacobians of ~1 ms each, about -10 % CPU (0.1: 2.23 iterations and 33
+  Jacobians; 0.8: 4.4 iterations); the 8 s run's frequency, growth rate and angle of
+  attack move by < 1e-5 relative, 1e-4 1/s.  Checked
   against the reference on the headline and the self-excited scenario by
   tests/test_bogie_speed_accuracy.py (README table).
 
