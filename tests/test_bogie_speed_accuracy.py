@@ -37,7 +37,9 @@ from trambogie.scenario import load_scenario
 from trambogie.scenario.runner import run_scenario
 
 HEADLINE = SCENARIOS_DIR / "curve_entry_r25_4ms_generic.toml"  # pins the generic bogie
-SELF_EXCITED = SCENARIOS_DIR / "curve_entry_r25_4ms_table1_modal.toml"
+# the calibrated bogie of the headline scenario self-excites (the table1_modal variant did so
+# only while the axle damping was not applied)
+SELF_EXCITED = SCENARIOS_DIR / "curve_entry_r25_4ms.toml"
 # Issue 11's tolerances of the fast preset against the reference.
 FREQUENCY_REL = 0.005
 RATE_ABS = 0.2  # 1/s
@@ -196,13 +198,13 @@ def self_excited_short(tmp_path_factory):
 
 
 def test_fast_preset_keeps_the_self_excited_growth(self_excited_short):
-    # The variant's ~46 Hz mode grows (+0.66 1/s over the whole run, beating with its
-    # decaying partner at 46.3 Hz): the growth rate and frequency fitted over the same
+    # The calibrated bogie's ~48.2 Hz mode grows (+0.33 1/s linearised, beating with its
+    # decaying trailing partner at 48.5 Hz): the growth rate and frequency fitted over the same
     # window after the entry transient, band-passed about the reference's frequency,
     # must agree.
     fast, ref = self_excited_short["fast"], self_excited_short["reference"]
     f_ref = ref["summary"]["vibration_frequency_hz"]
-    assert f_ref == pytest.approx(46.0, abs=1.0)
+    assert f_ref == pytest.approx(48.2, abs=1.0)
     rates, freqs = [], []
     for run in (fast, ref):
         t, x = _band_passed(run, f_ref)
@@ -233,7 +235,23 @@ def test_fast_preset_matches_the_reference_over_the_whole_run(tmp_path, scenario
     assert fast["self_excited"] == ref["self_excited"]
     assert fast["vibration_frequency_hz"] == pytest.approx(ref["vibration_frequency_hz"],
                                                            rel=FREQUENCY_REL)
-    assert fast["growth_rate_per_s"] == pytest.approx(ref["growth_rate_per_s"], abs=RATE_ABS)
+    if ref["self_excited"]:
+        assert fast["growth_rate_per_s"] == pytest.approx(ref["growth_rate_per_s"], abs=RATE_ABS)
+    else:
+        # A decaying run: both records' decay over the reference's fit window, band-passed
+        # about its frequency.  Not the summaries' own rates: their window starts after the
+        # last >10 % rise of the envelope, and near a beat node of the in-phase pair (< 1 Hz
+        # apart) such rises come and go with small differences, so the window moved by a
+        # beat between the presets (generic bogie: fast -2.63 from 3.20 s, reference -2.90
+        # from 3.62 s; with the fast preset's tolerance at 0.1 N it too starts at 3.62 s and
+        # gives -2.89), while the linearised modes agree (-2.909 / -2.931 1/s).
+        t0, t1 = ref["growth_fit_window_s"]
+        f_ref = ref["vibration_frequency_hz"]
+        rates = [signals.fit_growth_rate(*_band_passed(runs[a], f_ref), t_start=t0, t_end=t1,
+                                         min_period=0.5 / f_ref).rate
+                 for a in ("fast", "reference")]
+        print(json.dumps({"decay over the reference's window": rates}))
+        assert rates[0] == pytest.approx(rates[1], abs=RATE_ABS)
     assert fast["angle_of_attack_leading"] == pytest.approx(ref["angle_of_attack_leading"],
                                                             rel=AOA_REL)
     assert table["flange_peak_N"][0] == pytest.approx(table["flange_peak_N"][1],
