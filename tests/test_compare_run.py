@@ -1,7 +1,9 @@
 """`trambogie compare` on two deciding variants with shortened runs (the CI test of issue 10).
 
-The generic bogie (its detailed run decays) and the headline scenario's calibrated bogie
-(tram_bogie_table1: its detailed run self-excites), each entering the curve at 0.5 s and run
+The generic bogie (its detailed run decays) and the calibrated bogie with Polach A = 0.2
+(its detailed run self-excites at +1.4 1/s, clearly within a short record: the headline's
++0.2-0.3 1/s is too marginal for a 1.3 s record, whose verdict flipped with a 0.2 % change
+of the contact path), each entering the curve at 0.5 s and run
 to 1.8 s with 0.5 s analysis windows and the frequency search from 30 Hz (a 1.3 s record
 after the entry would otherwise pick the entry's quasi-static transient near 13 Hz).  One
 comparison, two stages in parallel: about 4 min CPU with the resume and interrupt tests
@@ -27,7 +29,7 @@ from trambogie.cli import main
 
 pytestmark = pytest.mark.slow
 
-VARIANTS = ["curve_entry_r25_4ms_generic", "curve_entry_r25_4ms"]
+VARIANTS = ["curve_entry_r25_4ms_generic", "curve_entry_r25_4ms_A0.2"]
 SHORT = ["--set", "curve_entry_time=0.5", "--set", "t_end=1.8", "--set", "steady_window=0.5",
          "--set", "curve_length=10", "--set", "f_min=30"]
 
@@ -88,19 +90,18 @@ def test_the_linearised_mode_1_predicts_the_runs_decay(compared):
 
 
 @pytest.mark.design
-def test_the_two_variants_decide_differently_and_the_budget_says_why(compared):
+def test_the_two_variants_decide_differently_and_both_models_agree(compared):
     # Regression of the measured verdicts (not a validation): the generic run decays and its
-    # reduced minimal model is stable (agree); the calibrated bogie's run self-excites
-    # (linearised mode 1 +0.41 1/s) while its reduced minimal model, with the detailed
-    # contact's own creep coefficient (-3.7 kN s/m, not Table 1's -4.9), is stable: the
-    # budget names the outer trailing contact (-0.48 kN s/m), whose removal flips the sign,
-    # and the swap of the inner contact's creep damping for the minimal model's.
-    base, calibrated = compared[0]["variants"]
-    assert base["detailed_self_excited"] is False and calibrated["detailed_self_excited"] is True
-    assert base["agree"] is True and calibrated["agree"] is False
-    kinds = [f["kind"] for f in calibrated["disagreement"]["findings"]]
-    assert "elements" in kinds and "creep or structure" in kinds
-    assert calibrated["disagreement"]["element"] == ["contact_trailing_right"]
+    # reduced minimal model is stable (-6.2 1/s by (19)); with A = 0.2 the calibrated bogie's
+    # run self-excites, the inner leading contact being the element that feeds mode 1.  (Its
+    # reduced minimal model sits on the boundary, +0.07 1/s on the full matrix: its verdict
+    # is not asserted here.)
+    base, steep = compared[0]["variants"]
+    assert base["detailed_self_excited"] is False and steep["detailed_self_excited"] is True
+    assert base["minimal_unstable"] is False and base["agree"] is True
+    budget = steep["damping_budget_mode1"]
+    feeding = min((v, k) for k, v in budget.items() if k not in ("total",))
+    assert feeding[1] == "contact_leading_left", feeding
 
 
 def test_report_and_figures_are_written(compared):
@@ -125,7 +126,7 @@ def test_resume_reuses_every_stage(compared):
 
 
 def test_an_interrupted_comparison_keeps_the_finished_variant(compared):
-    # The calibrated (headline) detailed stage is made unfinished and resumed in a subprocess, which
+    # The A = 0.2 detailed stage is made unfinished and resumed in a subprocess, which
     # is interrupted (SIGINT, as Ctrl-C) once its run shows progress: it exits 130, the
     # generic variant's row stays complete, the run saves its samples as "interrupted" and
     # its stage stays unfinished for the next --resume.
