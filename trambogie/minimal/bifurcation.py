@@ -150,13 +150,19 @@ def baseline_value(params: MinimalParams, name: str) -> float:
     return 1.0 if name == "cA_scale" else float(getattr(params, name))
 
 
+def parameter_change(base: MinimalParams, name: str, value: float) -> dict[str, float]:
+    """The MinimalParams field(s) that continuation parameter ``name`` = ``value`` sets
+    (cA_scale multiplies the c_A of ``base``)."""
+    if name == "cA_scale":
+        return {"cA": float(value) * base.cA}
+    return {name: float(value)}
+
+
 def apply_parameter(params: MinimalParams, base: MinimalParams, name: str, value: float
                     ) -> MinimalParams:
     """``params`` with the continuation parameter ``name`` set to ``value`` (cA_scale
     multiplies the c_A of ``base``)."""
-    if name == "cA_scale":
-        return with_values(params, "--parameter cA_scale", cA=value * base.cA)
-    return with_values(params, f"--parameter {name}", **{name: value})
+    return with_values(params, f"--parameter {name}", **parameter_change(base, name, value))
 
 
 def scaled_system(model_at, x_ref: np.ndarray) -> System:

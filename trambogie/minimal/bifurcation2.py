@@ -52,6 +52,7 @@ from trambogie.minimal.bifurcation import (
     baseline_value,
     build_law_model,
     check_family,
+    parameter_change,
     scaled_system,
 )
 from trambogie.minimal.laws import lateral_law
@@ -102,10 +103,7 @@ class Family2:
         """The parameter set at (v1, v2), validated once (with the derived overrides)."""
         changes = {}
         for name, value in zip(self.parameters, values, strict=True):
-            if name == "cA_scale":
-                changes["cA"] = float(value) * self.params.cA
-            else:
-                changes[name] = float(value)
+            changes.update(parameter_change(self.params, name, value))
         if self.derived is not None:
             changes.update(self.derived(*map(float, values)))
         return with_values(self.params, f"--parameters {' '.join(self.parameters)}", **changes)
