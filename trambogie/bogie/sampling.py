@@ -198,36 +198,32 @@ class FlangeClimbGuard:
 
     def __init__(self, model, mu: float, min_angle: float, distance: float,
                  cutoff: float = 20.0) -> None:
-        from trambogie.safety import CausalLowPass, FlangeClimbDetector
+        from trambogie import safety  # here, not at import: the run without a guard skips it
 
+        self._safety = safety
         self.model = model
         self.wheels = list(model.h.contacts)
         self.sides = np.array([c.sign for c in model.h.contacts.values()])
         self.mu, self.min_angle = float(mu), float(min_angle)
-        self.detector = FlangeClimbDetector(self.wheels, distance)
-        self.filter = CausalLowPass(cutoff)
+        self.detector = safety.FlangeClimbDetector(self.wheels, distance)
+        self.filter = safety.CausalLowPass(cutoff)
         self._out = np.empty((len(self.wheels), 5))
 
     def __call__(self, sample: dict) -> None:
-        from trambogie.bogie.model import FlangeClimb
-        from trambogie.safety import (
-            MIN_LOAD,
-            WQ_NADAL,
-            WQ_Q,
-            WQ_Y,
-            derailment_quotient,
-            wheel_quantities_nb,
-        )
-
+        sf = self._safety
         d = self.model.sampler.last_detail
         out = self._out
-        wheel_quantities_nb(d[:, :, ck.D_FTX:ck.D_FTZ + 1], d[:, :, ck.D_ANGLE], d[:, :, ck.D_N],
-                            self.sides, self.mu, self.min_angle, MIN_LOAD, out)
+        sf.wheel_quantities_nb(d[:, :, ck.D_FTX:ck.D_FTZ + 1], d[:, :, ck.D_ANGLE],
+                               d[:, :, ck.D_N], self.sides, self.mu, self.min_angle, sf.MIN_LOAD,
+                               out)
         n = len(self.wheels)
-        yq_filtered = self.filter(float(sample["t"]), np.concatenate([out[:, WQ_Y], out[:, WQ_Q]]))
-        yq = derailment_quotient(yq_filtered[:n], yq_filtered[n:])
+        yq_filtered = self.filter(float(sample["t"]),
+                                  np.concatenate([out[:, sf.WQ_Y], out[:, sf.WQ_Q]]))
+        yq = sf.derailment_quotient(yq_filtered[:n], yq_filtered[n:])
         climb = self.detector.update(float(sample["t"]), float(sample["track_s"]),
                                      dict(zip(self.wheels, yq, strict=True)),
-                                     dict(zip(self.wheels, out[:, WQ_NADAL], strict=True)))
+                                     dict(zip(self.wheels, out[:, sf.WQ_NADAL], strict=True)))
         if climb is not None:
+            from trambogie.bogie.model import FlangeClimb  # model imports this module
+
             raise FlangeClimb(message=climb.message)
