@@ -1,0 +1,78 @@
+"""Part names and roles (trambogie.bogie.names, issue 12 contract §1)."""
+
+import pytest
+
+from trambogie.bogie import names as nm
+from trambogie.params import ParameterError
+
+ONE = nm.default_axle_names((2,))
+TWO = nm.default_axle_names((2, 2))
+
+
+def test_default_names_of_one_and_two_bogies():
+    assert ONE == ("bogie1.axle1", "bogie1.axle2")
+    assert TWO == ("bogie1.axle1", "bogie1.axle2", "bogie2.axle1", "bogie2.axle2")
+    assert nm.wheel_names(ONE) == ("bogie1.axle1.left", "bogie1.axle1.right",
+                                   "bogie1.axle2.left", "bogie1.axle2.right")
+    assert len(nm.wheel_names(TWO)) == 8
+    assert nm.bogie_names(TWO) == ("bogie1", "bogie2")
+
+
+def test_body_names_of_the_generic_bogie():
+    bodies = nm.body_names(ONE)
+    assert bodies[:4] == ("carbody", "bogie1.frame", "bogie1.axle1", "bogie1.axle2")
+    assert bodies[4:6] == ("bogie1.axle1.left.hub", "bogie1.axle1.left.rim")
+    assert len(bodies) == 4 + 8
+    assert len(set(nm.body_names(TWO))) == 1 + 2 + 4 + 16
+    assert nm.body_names(ONE, resilient=False)[4] == "bogie1.axle1.left.wheel"
+
+
+def test_key_splits_at_its_first_dot_and_names_invert():
+    assert nm.split_key("contact.bogie1.axle1.left.normal_force") == (
+        "contact", "bogie1.axle1.left.normal_force")
+    assert nm.split_key("aoa.bogie2.axle1") == ("aoa", "bogie2.axle1")
+    assert nm.split_key("yRc_dot") == ("yRc_dot", "")
+    assert nm.axle_of("bogie2.axle1.right") == "bogie2.axle1"
+    assert nm.side_of("bogie2.axle1.right") == "right"
+    assert nm.bogie_of("bogie2.axle1") == "bogie2"
+
+
+@pytest.mark.parametrize("direction, inner, outer", [("left", "left", "right"),
+                                                     ("right", "right", "left")])
+def test_roles_of_one_bogie(direction, inner, outer):
+    roles = nm.resolve_roles(ONE, direction)
+    assert roles == {"leading_axle": "bogie1.axle1", "trailing_axle": "bogie1.axle2",
+                     "inner_leading_wheel": f"bogie1.axle1.{inner}",
+                     "outer_leading_wheel": f"bogie1.axle1.{outer}",
+                     "inner_trailing_wheel": f"bogie1.axle2.{inner}",
+                     "outer_trailing_wheel": f"bogie1.axle2.{outer}"}
+
+
+def test_roles_of_two_bogies_stay_on_the_leading_bogie():
+    """The trailing axle of the bogie pair is the last one of the *leading* bogie (its
+    wheelbase decides the angle of attack), not the vehicle's last axle."""
+    roles = nm.resolve_roles(TWO, "right")
+    assert roles["leading_axle"] == "bogie1.axle1"
+    assert roles["trailing_axle"] == "bogie1.axle2"
+    assert roles["inner_leading_wheel"] == "bogie1.axle1.right"
+    # running the other way the last bogie leads, its last axle first
+    back = nm.resolve_roles(TWO, "left", reverse=True)
+    assert back["leading_axle"] == "bogie2.axle2"
+    assert back["trailing_axle"] == "bogie2.axle1"
+    assert back["inner_trailing_wheel"] == "bogie2.axle1.left"
+
+
+def test_roles_of_single_axle_bogies_and_one_axle():
+    axles = nm.default_axle_names((1, 1))
+    assert nm.resolve_roles(axles, "left")["trailing_axle"] == "bogie2.axle1"
+    single = nm.resolve_roles(("bogie1.axle1",), "left")
+    assert set(single) == {"leading_axle", "inner_leading_wheel", "outer_leading_wheel"}
+
+
+@pytest.mark.parametrize("args, word", [((ONE, "up"), "curve direction"),
+                                        (((), "left"), "no axles"),
+                                        ((("a.b", "a.b"), "left"), "not unique"),
+                                        ((("axle1",), "left"), "axle1")])
+def test_bad_names_get_one_line(args, word):
+    with pytest.raises(ParameterError, match=word):
+        nm.resolve_roles(*args)

@@ -1,0 +1,169 @@
+"""Names of a vehicle's parts and the roles they play on a given track (issue 12, contract §1).
+
+A vehicle has car bodies, bogies and axles, each named in its model file; the defaults are
+``carbody``, ``bogie1``, ``bogie2``, ... and within a bogie ``axle1``, ``axle2``, ...
+numbered in the running direction (``axle1`` leads).  Sides are ``left`` / ``right`` (track
+y to the left).  From these the names of the results:
+
+- axle ``<bogie>.<axle>`` (``bogie1.axle1``), wheel ``<axle name>.<side>``
+  (``bogie1.axle1.left``);
+- bodies ``<carbody>``, ``<bogie>.frame``, ``<axle name>`` (axlebridge / axle carrier),
+  ``<wheel>.hub`` and ``<wheel>.rim`` (resilient wheel) or ``<wheel>.wheel`` (rigid wheel);
+- sample keys ``<quantity>.<part>`` (``aoa.bogie1.axle1``,
+  ``contact.bogie1.axle1.left.normal_force``): a quantity name never holds a dot, so a key
+  splits at its *first* dot (:func:`split_key`).
+
+A part's *role* depends on the track and the running direction, not on its name: the
+**leading axle** is the first in the running direction, the **trailing axle** the last one
+of the leading bogie, and the **inner** wheels are those on the curve's side (left in a left
+curve).  :func:`resolve_roles` maps the roles that the metrics, the reduction and the
+figures speak of ("the inner leading wheel", Zehetbauer et al. 2023, sec. 2) to part names.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+from trambogie.params import ParameterError
+
+SIDES = ("left", "right")
+CARBODY = "carbody"
+FRAME = "frame"
+# suffixes of a wheel's bodies: a resilient wheel has a hub and a rim, a rigid one one body
+RESILIENT_PARTS = ("hub", "rim")
+RIGID_PARTS = ("wheel",)
+ROLE_KEYS = ("leading_axle", "trailing_axle", "inner_leading_wheel", "outer_leading_wheel",
+             "inner_trailing_wheel", "outer_trailing_wheel")
+
+
+def bogie_name(index: int) -> str:
+    """Default name of bogie number ``index`` (1-based, in the running direction)."""
+    return f"bogie{index}"
+
+
+def axle_name(bogie: str, axle: str | int) -> str:
+    """``<bogie>.<axle>``; an int ``axle`` is the default ``axle<n>`` (1-based)."""
+    local = f"axle{axle}" if isinstance(axle, int) else axle
+    return f"{bogie}.{local}"
+
+
+def wheel_name(axle: str, side: str) -> str:
+    """``<axle name>.<side>`` for side ``left`` or ``right``."""
+    if side not in SIDES:
+        raise ParameterError(f"names: side {side!r} must be one of {', '.join(SIDES)}")
+    return f"{axle}.{side}"
+
+
+def frame_name(bogie: str) -> str:
+    """Body name of a bogie's frame."""
+    return f"{bogie}.{FRAME}"
+
+
+def bogie_of(axle: str) -> str:
+    """The bogie of axle name ``<bogie>.<axle>``."""
+    bogie, dot, _ = axle.rpartition(".")
+    if not dot:
+        raise ParameterError(f"names: axle name {axle!r} is not '<bogie>.<axle>'")
+    return bogie
+
+
+def axle_of(wheel: str) -> str:
+    """The axle of wheel name ``<axle name>.<side>``."""
+    axle, dot, side = wheel.rpartition(".")
+    if not dot or side not in SIDES:
+        raise ParameterError(f"names: wheel name {wheel!r} is not '<axle name>.left|right'")
+    return axle
+
+
+def side_of(wheel: str) -> str:
+    """``left`` or ``right``: the side of wheel name ``<axle name>.<side>``."""
+    axle_of(wheel)  # checks the form
+    return wheel.rpartition(".")[2]
+
+
+def default_axle_names(axles_per_bogie: Sequence[int] = (2,)) -> tuple[str, ...]:
+    """Axle names of a vehicle with the default bogie and axle names, in running order:
+    ``axles_per_bogie[i]`` axles on ``bogie<i+1>``."""
+    return tuple(axle_name(bogie_name(i + 1), k + 1)
+                 for i, n in enumerate(axles_per_bogie) for k in range(n))
+
+
+def wheel_names(axle_names: Iterable[str]) -> tuple[str, ...]:
+    """Wheel names per axle in the order of ``axle_names``, left then right."""
+    return tuple(wheel_name(a, s) for a in axle_names for s in SIDES)
+
+
+def bogie_names(axle_names: Iterable[str]) -> tuple[str, ...]:
+    """The bogies of ``axle_names`` in order of first appearance."""
+    return tuple(dict.fromkeys(bogie_of(a) for a in axle_names))
+
+
+def wheel_body_names(wheel: str, resilient: bool = True) -> tuple[str, ...]:
+    """Body names of one wheel: ``<wheel>.hub``, ``<wheel>.rim`` or ``<wheel>.wheel``."""
+    return tuple(f"{wheel}.{part}" for part in (RESILIENT_PARTS if resilient else RIGID_PARTS))
+
+
+def body_names(axle_names: Sequence[str], carbodies: Sequence[str] = (CARBODY,),
+               resilient: bool = True) -> tuple[str, ...]:
+    """Body names of a vehicle: car bodies, bogie frames, axles, then each wheel's bodies
+    (hub and rim of a resilient wheel, in the order of :func:`wheel_names`)."""
+    names = list(carbodies) + [frame_name(b) for b in bogie_names(axle_names)]
+    names += list(axle_names)
+    for w in wheel_names(axle_names):
+        names += wheel_body_names(w, resilient)
+    return tuple(names)
+
+
+def split_key(key: str) -> tuple[str, str]:
+    """(quantity, part) of a sample key ``<quantity>.<part>``; part '' for a key without a
+    part (``t``, ``yRc_dot``)."""
+    quantity, _, part = key.partition(".")
+    return quantity, part
+
+
+def resolve_roles(axle_names: Sequence[str], curve_direction: str,
+                  reverse: bool = False) -> dict[str, str]:
+    """Part names of the roles on a curve.
+
+    Parameters
+    ----------
+    axle_names : axle names in running order of the vehicle as written (``<bogie>.<axle>``,
+        the leading bogie's axles first).
+    curve_direction : ``left`` or ``right``: the curve's direction (its inner side).
+    reverse : True if the vehicle runs the other way (the last axle leads).
+
+    Returns
+    -------
+    dict with the keys of :data:`ROLE_KEYS`: ``leading_axle`` (first axle in the running
+    direction), ``trailing_axle`` (last axle of the leading bogie; of a single-axle bogie, the
+    next axle of the vehicle), ``inner_leading_wheel``, ``outer_leading_wheel``,
+    ``inner_trailing_wheel``, ``outer_trailing_wheel`` (inner = the curve side).  A vehicle
+    with one axle has no trailing roles.
+    """
+    axles = list(axle_names)[::-1] if reverse else list(axle_names)
+    if not axles:
+        raise ParameterError("names: the vehicle has no axles")
+    if curve_direction not in SIDES:
+        raise ParameterError(f"names: curve direction {curve_direction!r} must be one of "
+                         f"{', '.join(SIDES)}")
+    if len(set(axles)) != len(axles):
+        raise ParameterError(f"names: axle names {axles} are not unique")
+    inner = curve_direction
+    outer = SIDES[1 - SIDES.index(inner)]
+    leading = axles[0]
+    bogie = bogie_of(leading)
+    same_bogie = [a for a in axles[1:] if bogie_of(a) == bogie]
+    roles = {"leading_axle": leading,
+             "inner_leading_wheel": wheel_name(leading, inner),
+             "outer_leading_wheel": wheel_name(leading, outer)}
+    trailing = same_bogie[-1] if same_bogie else (axles[1] if len(axles) > 1 else None)
+    if trailing is not None:
+        roles.update(trailing_axle=trailing,
+                     inner_trailing_wheel=wheel_name(trailing, inner),
+                     outer_trailing_wheel=wheel_name(trailing, outer))
+    return {k: roles[k] for k in ROLE_KEYS if k in roles}
+
+
+__all__ = ["SIDES", "CARBODY", "ROLE_KEYS", "bogie_name", "axle_name", "wheel_name",
+           "frame_name", "bogie_of", "axle_of", "side_of", "default_axle_names", "wheel_names",
+           "bogie_names", "wheel_body_names", "body_names", "split_key", "resolve_roles"]
