@@ -76,3 +76,25 @@ def test_roles_of_single_axle_bogies_and_one_axle():
 def test_bad_names_get_one_line(args, word):
     with pytest.raises(ParameterError, match=word):
         nm.resolve_roles(*args)
+
+
+def test_legacy_keys_map_onto_todays():
+    """Results written before issue 12 load under today's names (one bogie, two axles)."""
+    assert nm.legacy_key("aoa.leading") == "aoa.bogie1.axle1"
+    assert nm.legacy_key("axle.trailing.centreline") == "axle.bogie1.axle2.centreline"
+    assert nm.legacy_key("contact.leading_right.normal_force") == (
+        "contact.bogie1.axle1.right.normal_force")
+    assert nm.legacy_key("body.rim_trailing_left.position") == "body.bogie1.axle2.left.rim.position"
+    assert nm.legacy_key("body.frame.rotation") == "body.bogie1.frame.rotation"
+    assert nm.legacy_key("body.carbody.position") == "body.carbody.position"
+    assert nm.legacy_key("yRc_dot") == "yRc_dot"
+    old = {"wheel_names": ["leading_left", "leading_right", "trailing_left", "trailing_right"],
+           "body_names": ["carbody", "frame", "axle_leading", "hub_leading_left"],
+           "aoa.leading": 1.0}
+    new = nm.upgrade_legacy(old)
+    assert new["wheel_names"] == list(nm.wheel_names(ONE))
+    assert new["body_names"] == ["carbody", "bogie1.frame", "bogie1.axle1",
+                                 "bogie1.axle1.left.hub"]
+    assert new["axle_names"] == list(ONE) and new["aoa.bogie1.axle1"] == 1.0
+    assert nm.roles_of(new, "right")["inner_leading_wheel"] == "bogie1.axle1.right"
+    assert nm.upgrade_legacy(new) == new

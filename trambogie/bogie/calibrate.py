@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from trambogie.bogie import names
 from trambogie.bogie import reduce as bogie_reduce
 from trambogie.bogie.modes import Linearisation
 from trambogie.reduction import (DEFAULT_BAND_HZ, SecondOrderSystem, band_grid, chain_from_modes,
@@ -74,14 +75,15 @@ def _body_groups(model) -> dict[str, list[int]]:
         start = mbs.GetNodeODE2Index(node)
         return list(range(start, start + 6))
 
-    groups = {"carbody": coords(model._body_node(h.carbody)),
-              "frame": coords(model._body_node(h.frame))}
+    groups = {names.CARBODY: coords(model._body_node(h.carbody)),
+              names.frame_name(names.bogie_of(next(iter(h.axles)))): coords(
+                  model._body_node(h.frame))}
     for a, beam in h.axles.items():
         nodes = sorted({int(n) for n in list(beam.line) + list(beam.nodes)})
-        groups[f"axle_{a}"] = [c for n in nodes for c in coords(n)]
+        groups[a] = [c for n in nodes for c in coords(n)]
     for w, wheel in h.wheels.items():
-        groups[f"hub_{w}"] = coords(wheel.hub_node)
-        groups[f"rim_{w}"] = coords(wheel.rim_node)
+        hub, rim = names.wheel_body_names(w)
+        groups[hub], groups[rim] = coords(wheel.hub_node), coords(wheel.rim_node)
     return groups
 
 

@@ -171,7 +171,7 @@ def damping_elements(model) -> list[str]:
     """Names of the velocity-dependent elements of the budget (contacts, bushings)."""
     names = [f"contact_{w}" for w in model.h.wheels]
     names += [f"layer_{w}" for w in model.h.wheels]
-    names += [f"primary_{a}_{s:+.0f}" for a in ("leading", "trailing") for s in (1.0, -1.0)]
+    names += [f"primary_{a}_{s:+.0f}" for a in model.h.axles for s in (1.0, -1.0)]
     return names + ["secondary", "traction"]
 
 

@@ -26,7 +26,7 @@ wheel frame, so that the spin is their third angle and no Jacobian depends on it
 
 Frames and names: :mod:`.bodies` (body frames, the wheel frame of every spinning marker),
 ``docs/results-format.md`` (wheel and body names, sample keys), :mod:`trambogie.track`
-(track frame, left/right, inner/outer).  ``leading`` is the axle at +x (running direction).
+(track frame, left/right, inner/outer).  ``bogie1.axle1`` is the axle at +x (it leads; :mod:`.names`).
 The model is assembled on the straight at the traction body's arc length
 ``initial_track_s`` (default: half the wheelbase plus one wheel radius, so the trailing
 wheels are on the track).
@@ -77,6 +77,7 @@ from trambogie.bogie.bodies import (
 from trambogie.bogie.axle_kernel import FloatingFrameAxle
 from trambogie.bogie.compiled_forces import CompiledForces
 from trambogie.bogie.contact_kernel import D_ACTIVE, D_PZ, W_Z
+from trambogie.bogie import names
 from trambogie.bogie.contact_force import (
     CONTACT_SLOTS,
     RimContacts,
@@ -91,9 +92,10 @@ from trambogie.bogie.suspension import bushing
 from trambogie.bogie.wheel import Wheel, build_wheel
 from trambogie.params import ParameterError
 
-AXLES = ("leading", "trailing")
-SIDES = ("left", "right")
-WHEEL_NAMES = tuple(f"{a}_{s}" for a in AXLES for s in SIDES)
+# part names (trambogie.bogie.names): one bogie, axle1 leading (at +x), axle2 trailing
+AXLES = names.default_axle_names((2,))
+SIDES = names.SIDES
+WHEEL_NAMES = names.wheel_names(AXLES)
 TRACTION_MASS = 100.0  # kg; any value: all six coordinates are prescribed
 # x, y, yaw follow the centre line; z, roll, pitch 0 (all six on a canted or graded track)
 TRACTION_PATH_COORDINATES = (0, 1, 5)
@@ -230,14 +232,24 @@ class BogieModel:
                                  "must be > 0")
 
     @property
-    def body_names(self) -> list[str]:
-        names = ["carbody", "frame"] + [f"axle_{a}" for a in AXLES]
-        names += [f"hub_{w}" for w in WHEEL_NAMES] + [f"rim_{w}" for w in WHEEL_NAMES]
-        return names
+    def axle_names(self) -> tuple[str, ...]:
+        """Axle names in running order (:mod:`.names`)."""
+        return tuple(self.h.axles)
 
     @property
-    def wheel_names(self) -> list[str]:
-        return list(WHEEL_NAMES)
+    def wheel_names(self) -> tuple[str, ...]:
+        """Wheel names per axle, left then right."""
+        return tuple(self.h.wheels)
+
+    @property
+    def body_names(self) -> tuple[str, ...]:
+        """Body names: car body, frame, axles, each wheel's hub and rim."""
+        return names.body_names(self.axle_names)
+
+    @property
+    def roles(self) -> dict[str, str]:
+        """Part names of the roles on this track (:func:`.names.resolve_roles`)."""
+        return names.resolve_roles(self.axle_names, self.track.inner_side)
 
     def _build(self) -> None:
         p, mbs, v = self.params, self.mbs, self.speed
@@ -344,7 +356,7 @@ class BogieModel:
                     p.primary_stiffness, p.primary_damping, name=f"primary_{axle}_{side_sign:+.0f}")
         half = 0.5 * p.wheel_spacing
         for side, end in zip(SIDES, (beam.ends[1], beam.ends[0]), strict=True):
-            name = f"{axle}_{side}"
+            name = names.wheel_name(axle, side)
             y = half if side == "left" else -half
             wheel = build_wheel(mbs, p, name, end, (x, y, p.wheel_radius), v,
                                 end_rotation=beam.end_rotation)
@@ -624,16 +636,16 @@ class BogieModel:
                                f"at t = {self.time:.6f} s")
 
     def _coordinate_label(self, index: int) -> str:
-        """Body and coordinate of ODE2 coordinate ``index``, e.g. "rim_leading_left y"."""
+        """Body and coordinate of ODE2 coordinate ``index``, e.g. "bogie1.axle1.left.rim y"."""
         if not hasattr(self, "_labels"):
             h = self.h
-            nodes = {h.traction_node: "traction", self._body_node(h.carbody): "carbody",
-                     self._body_node(h.frame): "frame"}
+            nodes = {h.traction_node: "traction", self._body_node(h.carbody): names.CARBODY,
+                     self._body_node(h.frame): names.frame_name(names.bogie_of(AXLES[0]))}
             for a, beam in h.axles.items():
                 for k, node in enumerate(beam.line):
-                    nodes.setdefault(node, f"axle_{a} node {k} of {len(beam.line)}")
+                    nodes.setdefault(node, f"{a} node {k} of {len(beam.line)}")
             for w, wheel in h.wheels.items():
-                nodes[wheel.hub_node], nodes[wheel.rim_node] = f"hub_{w}", f"rim_{w}"
+                nodes[wheel.hub_node], nodes[wheel.rim_node] = names.wheel_body_names(w)
             self._labels: dict[int, str] = {}
             for node, name in nodes.items():
                 start = self.mbs.GetNodeODE2Index(node)

@@ -22,7 +22,8 @@ figures speak of ("the inner leading wheel", Zehetbauer et al. 2023, sec. 2) to 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
 
 from trambogie.params import ParameterError
 
@@ -164,6 +165,86 @@ def resolve_roles(axle_names: Sequence[str], curve_direction: str,
     return {k: roles[k] for k in ROLE_KEYS if k in roles}
 
 
+def roles_table(roles: Mapping[str, str]) -> list[list[str]]:
+    """``roles`` as rows [role, part] (the (R, 2) string array ``roles`` of timeseries.npz)."""
+    return [[k, str(v)] for k, v in roles.items()]
+
+
+def roles_of(data: Mapping[str, Any], curve_direction: str | None = None) -> dict[str, str]:
+    """The roles of a run's results: its ``roles`` (the summary's dict or the (R, 2) array of
+    timeseries.npz), else resolved from its ``axle_names`` (else those of its
+    ``wheel_names``) and ``curve_direction``."""
+    table = data.get("roles")
+    if table is not None and len(table):
+        if isinstance(table, Mapping):
+            return {str(k): str(v) for k, v in table.items()}
+        return {str(k): str(v) for k, v in table}
+    axles = [str(a) for a in data.get("axle_names", ())]
+    if not axles:
+        axles = list(dict.fromkeys(axle_of(str(w)) for w in data.get("wheel_names", ())))
+    if not axles or curve_direction is None:
+        raise ParameterError("names: the results hold no 'roles' (nor 'axle_names' and a curve "
+                             "direction to resolve them)")
+    return resolve_roles(axles, curve_direction)
+
+
+def part_names(model: Any) -> dict[str, list]:
+    """The names a run's results carry (docs/results-format.md): ``axle_names``,
+    ``wheel_names``, ``body_names`` (lists) and ``roles`` (rows of :func:`roles_table`) of a
+    model exposing them (contract §1)."""
+    return {"axle_names": list(model.axle_names), "wheel_names": list(model.wheel_names),
+            "body_names": list(model.body_names), "roles": roles_table(model.roles)}
+
+
+def summary_names(static: Mapping[str, Any]) -> dict[str, Any]:
+    """The names of :func:`part_names` for summary.json (``roles`` as a dict); empty if the
+    model was never built."""
+    out: dict[str, Any] = {k: [str(x) for x in static[k]]
+                           for k in ("axle_names", "wheel_names", "body_names") if k in static}
+    if "roles" in static:
+        out["roles"] = roles_of(static)
+    return out
+
+
+# Part names of results written before issue 12 (one bogie: "leading"/"trailing" axles,
+# "leading_left" wheels, "hub_leading_left" bodies), mapped on load (:func:`upgrade_legacy`).
+_LEGACY_AXLES = dict(zip(("leading", "trailing"), default_axle_names((2,)), strict=True))
+LEGACY_PARTS: dict[str, str] = {"frame": frame_name(bogie_name(1)), **_LEGACY_AXLES}
+for _old, _new in _LEGACY_AXLES.items():
+    LEGACY_PARTS[f"axle_{_old}"] = _new
+    for _side in SIDES:
+        LEGACY_PARTS[f"{_old}_{_side}"] = wheel_name(_new, _side)
+        for _part in RESILIENT_PARTS:
+            LEGACY_PARTS[f"{_part}_{_old}_{_side}"] = f"{wheel_name(_new, _side)}.{_part}"
+
+
+def legacy_key(key: str) -> str:
+    """The sample key of today for a key of results written before issue 12
+    (``contact.leading_left.normal_force`` -> ``contact.bogie1.axle1.left.normal_force``);
+    other keys unchanged."""
+    quantity, part = split_key(key)
+    old, dot, rest = part.partition(".")
+    new = LEGACY_PARTS.get(old)
+    return key if new is None else f"{quantity}.{new}{dot}{rest}"
+
+
+def upgrade_legacy(data: Mapping[str, Any]) -> dict[str, Any]:
+    """Results arrays with pre-issue-12 keys and part names renamed (:func:`legacy_key`,
+    the values of ``wheel_names`` and ``body_names``) and ``axle_names`` added; results of
+    today are returned unchanged (as a dict)."""
+    wheels = [str(w) for w in data.get("wheel_names", ())]
+    if not any(w in LEGACY_PARTS for w in wheels):
+        return dict(data)
+    out = {legacy_key(k): v for k, v in data.items()}
+    for key in ("wheel_names", "body_names"):
+        if key in out:
+            out[key] = [LEGACY_PARTS.get(str(x), str(x)) for x in out[key]]
+    out.setdefault("axle_names", list(dict.fromkeys(axle_of(w) for w in out["wheel_names"])))
+    return out
+
+
 __all__ = ["SIDES", "CARBODY", "ROLE_KEYS", "bogie_name", "axle_name", "wheel_name",
            "frame_name", "bogie_of", "axle_of", "side_of", "default_axle_names", "wheel_names",
-           "bogie_names", "wheel_body_names", "body_names", "split_key", "resolve_roles"]
+           "bogie_names", "wheel_body_names", "body_names", "split_key", "resolve_roles",
+           "roles_table", "roles_of", "part_names", "summary_names",
+           "LEGACY_PARTS", "legacy_key", "upgrade_legacy"]

@@ -100,7 +100,8 @@ def creep_damping(model, wheel: str) -> float:
 def operating_point(model) -> OperatingPoint:
     """The steady state the model is linearised about (module docstring, step 5)."""
     track = model.track
-    inner, outer = (f"leading_{track.inner_side}", f"leading_{track.outer_side}")
+    roles = model.roles
+    inner, outer = roles["inner_leading_wheel"], roles["outer_leading_wheel"]
     samples = model.wheel_samples()
     s_in, s_out = samples[inner], samples[outer]
     if not s_in.active[0]:
@@ -118,7 +119,7 @@ def operating_point(model) -> OperatingPoint:
     if curvature == 0:
         raise ReductionError(f"reduction: the model is not in the curve (track_s = {s:.2f} m)")
     return OperatingPoint(
-        time_s=float(model.time), track_s=float(s), gamma=float(model.angle_of_attack("leading")),
+        time_s=float(model.time), track_s=float(s), gamma=float(model.angle_of_attack(roles["leading_axle"])),
         FN=float(s_in.normal_force[0]), creepage=tuple(float(x) for x in s_in.creepage[0]),
         V0=float(abs(v[0] * math.cos(psi) + v[1] * math.sin(psi))),
         Omega=float(model.speed * curvature), rC=float(radius[outer]),

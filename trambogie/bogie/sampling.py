@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from trambogie.bogie import contact_kernel as ck
+from trambogie.bogie import names
 from trambogie.bogie.axle_kernel import rotation_and_g_nb
 from trambogie.contact.geometry import K_SLOTS
 from trambogie.track import project_nb
@@ -85,12 +86,16 @@ class StateSampler:
         from trambogie.bogie.axlebridge import NODE_ROTATION
 
         mbs, h = model.mbs, model.h
-        bodies = {"carbody": model._body_node(h.carbody), "frame": model._body_node(h.frame)}
+        # body names of :mod:`.names`: car body, frame(s), axles, each wheel's hub and rim
+        carbody = model._body_node(h.carbody)
+        frame_nodes = {names.frame_name(b): model._body_node(h.frame)
+                       for b in names.bogie_names(h.axles)}
+        bodies = {names.CARBODY: carbody, **frame_nodes}
         for a, beam in h.axles.items():
-            bodies[f"axle_{a}"] = beam.nodes[len(beam.nodes) // 2]
+            bodies[a] = beam.nodes[len(beam.nodes) // 2]
         for w, wheel in h.wheels.items():
-            bodies[f"hub_{w}"] = wheel.hub_node
-            bodies[f"rim_{w}"] = wheel.rim_node
+            bodies.update(zip(names.wheel_body_names(w), (wheel.hub_node, wheel.rim_node),
+                              strict=True))
         self.body_names = list(bodies)
         nodes = list(bodies.values())
         self._line: dict[str, slice] = {}
@@ -110,7 +115,7 @@ class StateSampler:
             if node in model._frames:
                 frames.append(model._frames[node])
             elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in (
-                    bodies["carbody"], bodies["frame"]):
+                    carbody, *frame_nodes.values()):
                 frames.append(NODE_ROTATION)  # beam nodes
             else:
                 frames.append(np.eye(3))
@@ -128,7 +133,8 @@ class StateSampler:
                                          for w in h.contacts], dtype=float)
         self.last_detail = np.zeros((len(h.contacts), K_SLOTS, ck.N_DETAIL))
         self._wheels = list(h.contacts)
-        self._inner = self._wheels.index(f"leading_{model.track.inner_side}")
+        # yRc_dot: the inner leading wheel's contact (:func:`.names.resolve_roles`)
+        self._inner = self._wheels.index(model.roles["inner_leading_wheel"])
         self._seg = model.track.segment_table
         self._model = model
         # the sample's keys, made once (docs/results-format.md)

@@ -60,7 +60,9 @@ Metrics (signal analysis by :mod:`trambogie.signals`):
   ``growth_fit_rms_log_residual`` is the fit's RMS residual of log(envelope): near 0 for
   exponential growth or decay, large when the amplitude changes irregularly (an impact,
   a change of contact), which the user should see before comparing with eq. (19).
-- ``angle_of_attack_leading`` [rad]: mean of ``aoa.leading`` over the last window.
+- ``angle_of_attack_leading`` [rad]: mean of ``aoa.<leading axle>`` over the last window
+  (the part that plays a role: ``roles`` of the results,
+  :func:`trambogie.bogie.names.resolve_roles`).
 - ``flange_contact_outer_leading``: the outer leading wheel's flange slot (1) is active in
   at least half of the last window's samples (the fraction is reported too).
 - ``inner_leading_normal_force`` [N]: mean over the last window of the inner leading wheel's
@@ -83,6 +85,7 @@ import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
 from trambogie import signals
+from trambogie.bogie import names
 from trambogie.params import ParameterError
 
 FLANGE_SLOT = 1
@@ -277,14 +280,15 @@ def _decay_fit(t: np.ndarray, v: np.ndarray, freq: float, min_period: float) -> 
                                    amp_min=floor, min_period=min_period)
 
 
-def steady_state_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
+def steady_state_metrics(data: Mapping[str, np.ndarray], roles: Mapping[str, str],
                          a: AnalysisSettings) -> dict[str, Any]:
     """Means over the last window: angle of attack, flange contact, inner normal force.
 
     Parameters
     ----------
-    data : arrays of timeseries.npz (``t``, ``aoa.leading``, ``contact.<wheel>.*``).
-    inner, outer : "left"/"right", the curve's inner and outer side.
+    data : arrays of timeseries.npz (``t``, ``aoa.<axle>``, ``contact.<wheel>.*``).
+    roles : part names of the roles (``leading_axle``, ``inner_leading_wheel``,
+        ``outer_leading_wheel``; :func:`trambogie.bogie.names.resolve_roles`).
     a : analysis settings.
     """
     t = np.asarray(data["t"], float)
@@ -292,11 +296,12 @@ def steady_state_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
     if t_last < a.curve_entry_time + a.transient + a.steady_window - 1e-9:
         raise ParameterError(f"record ends at {t_last:g} s, before a steady window in the curve")
     sel = _window(t, t_last - a.steady_window, t_last)
-    flange = np.asarray(data[f"contact.leading_{outer}.active"])[sel, FLANGE_SLOT]
+    flange = np.asarray(data[f"contact.{roles['outer_leading_wheel']}.active"])[sel, FLANGE_SLOT]
     fraction = float(np.mean(flange))
-    normal = np.asarray(data[f"contact.leading_{inner}.normal_force"], float)[sel]
+    normal = np.asarray(data[f"contact.{roles['inner_leading_wheel']}.normal_force"], float)[sel]
+    aoa = np.asarray(data[f"aoa.{roles['leading_axle']}"])[sel]
     return {
-        "angle_of_attack_leading": float(np.mean(np.asarray(data["aoa.leading"])[sel])),
+        "angle_of_attack_leading": float(np.mean(aoa)),
         "flange_contact_outer_leading": bool(fraction >= FLANGE_FRACTION),
         "flange_contact_outer_leading_fraction": fraction,
         "inner_leading_normal_force": float(np.mean(np.sum(normal, axis=1))),
@@ -337,9 +342,10 @@ SUMMARY_KEYS = (
 )
 
 
-def run_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
+def run_metrics(data: Mapping[str, np.ndarray], roles: Mapping[str, str],
                 a: AnalysisSettings) -> dict[str, Any]:
-    """All summary metrics; those that cannot be computed are None, with ``metric_notes``."""
+    """All summary metrics; those that cannot be computed are None, with ``metric_notes``.
+    ``roles``: the part names of the roles (:func:`trambogie.bogie.names.resolve_roles`)."""
     out: dict[str, Any] = dict.fromkeys(SUMMARY_KEYS)
     notes: list[str] = []
     if len(data.get("t", ())) < 8:
@@ -347,7 +353,7 @@ def run_metrics(data: Mapping[str, np.ndarray], inner: str, outer: str,
     else:
         for name, compute in (
             ("oscillation", lambda: oscillation_metrics(data["t"], data["yRc_dot"], a)),
-            ("steady state", lambda: steady_state_metrics(data, inner, outer, a)),
+            ("steady state", lambda: steady_state_metrics(data, roles, a)),
         ):
             try:
                 values = compute()
@@ -399,9 +405,9 @@ def assessment_settings_of(summary: Mapping[str, Any]) -> AssessmentSettings | N
     mu0 = scenario.get("contact", {}).get("mu0")
     if not isinstance(table, Mapping) or mu0 is None:
         return None
-    names = {f.name for f in dataclasses.fields(AssessmentSettings)} - {"mu"}
+    fields = {f.name for f in dataclasses.fields(AssessmentSettings)} - {"mu"}
     return AssessmentSettings(mu=table.get("nadal_friction") or mu0,
-                              **{k: v for k, v in table.items() if k in names})
+                              **{k: v for k, v in table.items() if k in fields})
 
 
 def _wheels(data: Mapping[str, np.ndarray]) -> list[str]:
@@ -409,8 +415,15 @@ def _wheels(data: Mapping[str, np.ndarray]) -> list[str]:
             if f"contact.{w}.force_track" in data]
 
 
-def _side(wheel: str) -> str:
-    return "left" if wheel.endswith("left") else "right"
+def _axles(data: Mapping[str, np.ndarray]) -> list[str]:
+    """The axle names of the results (those of its wheels for results without them)."""
+    axles = [str(a) for a in data.get("axle_names", [])]
+    return axles or list(dict.fromkeys(names.axle_of(w) for w in _wheels(data)))
+
+
+def _axle_wheels(axle: str) -> tuple[str, str]:
+    """(left, right) wheel names of ``axle``."""
+    return names.wheel_name(axle, "left"), names.wheel_name(axle, "right")
 
 
 def assessment_series(data: Mapping[str, np.ndarray], a: AssessmentSettings) -> dict[str, np.ndarray]:
@@ -425,7 +438,7 @@ def assessment_series(data: Mapping[str, np.ndarray], a: AssessmentSettings) -> 
     for w in _wheels(data):
         ws = safety.wheel_series_track(data[f"contact.{w}.force_track"],
                                        data[f"contact.{w}.contact_angle"],
-                                       data[f"contact.{w}.normal_force"], _side(w), a.mu,
+                                       data[f"contact.{w}.normal_force"], names.side_of(w), a.mu,
                                        a.min_flange_angle)
         tg = wear.wear_number(data[f"contact.{w}.creep_force"], data[f"contact.{w}.creepage"])
         tg = np.where(np.asarray(data[f"contact.{w}.active"], bool), tg, 0.0)
@@ -435,8 +448,8 @@ def assessment_series(data: Mapping[str, np.ndarray], a: AssessmentSettings) -> 
             out[f"wheel.{w}.{key}"] = value
         out[f"contact.{w}.tgamma"] = tg
         forces[w] = ws.force_track
-    for axle in ("leading", "trailing"):
-        left, right = f"{axle}_left", f"{axle}_right"
+    for axle in _axles(data):
+        left, right = _axle_wheels(axle)
         if left in forces and right in forces:
             out[f"axle.{axle}.guiding_force"] = safety.track_shift_force(forces[left],
                                                                          forces[right])
@@ -465,14 +478,14 @@ def _finite_stat(values: np.ndarray, reduce) -> float | None:
 
 
 def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.ndarray],
-                       inner: str, outer: str, a: AnalysisSettings,
-                       s: AssessmentSettings, section: tuple[float, float] | None) -> dict:
+                       a: AnalysisSettings, s: AssessmentSettings,
+                       section: tuple[float, float] | None) -> dict:
     """Summary figures of the safety and wear quantities (docs/results-format.md):
 
     per wheel over the record and the last window: Y (max, mean), Q (mean), Y/Q (max,
     mean), the Nadal limit met in flange contact (min, mean), the flange angle (mean), Tγ
     (mean per contact and wheel); per wheelset the guiding force ΣY (max |ΣY|, mean over
-    the last window); the flange-climb stretches of the criterion (post-processed); the
+    the last window; keyed by axle name); the flange-climb stretches of the criterion (post-processed); the
     EN 14363-style figures over ``section`` (track s, e.g. the circular curve).
     """
     from trambogie import safety
@@ -499,7 +512,7 @@ def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.n
                                                        for k in range(tg_slot.shape[1])],
         }
     axles = {}
-    for axle in ("leading", "trailing"):
+    for axle in _axles(data):
         key = f"axle.{axle}.guiding_force"
         if key in series:
             sy = np.asarray(series[key])
@@ -517,11 +530,11 @@ def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.n
         try:
             ws = {w: safety.wheel_series_track(data[f"contact.{w}.force_track"],
                                                data[f"contact.{w}.contact_angle"],
-                                               data[f"contact.{w}.normal_force"], _side(w), s.mu,
+                                               data[f"contact.{w}.normal_force"], names.side_of(w), s.mu,
                                                s.min_flange_angle) for w in wheels}
             q0 = float(np.mean([np.mean(ws[w].Q[:max(2, int(0.05 * t.size))]) for w in ws]))
             out["en14363"] = safety.assessment(
-                t, s_track, ws, {ax: (f"{ax}_left", f"{ax}_right") for ax in axles}, q0,
+                t, s_track, ws, {ax: _axle_wheels(ax) for ax in axles}, q0,
                 section=section)
         except ParameterError as exc:
             out["en14363"] = None
@@ -529,10 +542,11 @@ def assessment_metrics(data: Mapping[str, np.ndarray], series: Mapping[str, np.n
     return out
 
 
-def cycle_energy_metrics(data: Mapping[str, np.ndarray], inner: str, frequency: float | None,
+def cycle_energy_metrics(data: Mapping[str, np.ndarray], wheel: str, frequency: float | None,
                          self_excited: bool | None, a: AnalysisSettings,
                          minimal_params: Any = None) -> dict:
-    """The energy of the inner leading tread contact over one vibration period
+    """The energy of ``wheel``'s tread contact (the inner leading wheel's, whose contact point
+    ẏ_Rc follows) over one vibration period
     (:func:`trambogie.wear.cycle_energy` with the lateral creep force and ẏ_Rc), against the
     contact term of the minimal model's energy balance (10)-(11) for the same velocity
     amplitude Â: W_contact = −π Â² κ / ω with κ = k₂k₃/V₀ (Table 1, or ``minimal_params``),
@@ -549,7 +563,7 @@ def cycle_energy_metrics(data: Mapping[str, np.ndarray], inner: str, frequency: 
     period = 1.0 / frequency
     t_end = float(t[-1]) if self_excited else min(
         float(t[-1]), a.curve_entry_time + a.transient + a.steady_window)
-    fy = np.asarray(data[f"contact.leading_{inner}.creep_force"])[:, 0, 1]
+    fy = np.asarray(data[f"contact.{wheel}.creep_force"])[:, 0, 1]
     v = np.asarray(data["yRc_dot"], float)
     e = wear.cycle_energy(t, fy, v, period, t_end)
     sel = _window(t, t_end - period, t_end)
@@ -601,12 +615,13 @@ def polygon_metrics(data: Mapping[str, np.ndarray], wheel: str, t_from: float,
     main = np.argmax(normal, axis=1)  # the patch of the most loaded contact smears the wear
     half_length = ab[np.arange(ab.shape[0]), main, 0]
     position = np.asarray(data[f"{key}.position"], float)[sel]
-    centre = np.asarray(data.get(f"body.rim_{wheel}.position", np.full((t.size, 3), np.nan)),
+    rim_key = f"body.{names.wheel_body_names(wheel)[-1]}.position"
+    centre = np.asarray(data.get(rim_key, np.full((t.size, 3), np.nan)),
                         float)[sel]
     radius = float(np.nanmedian(np.linalg.norm(
         (centre - position[np.arange(main.size), main])[:, [0, 2]], axis=1)))
     if not math.isfinite(radius):
-        raise ParameterError(f"the results hold no body.rim_{wheel}.position (save_bodies)")
+        raise ParameterError(f"the results hold no {rim_key} (save_bodies)")
     passes = s.polygon_passes if passes is None else passes
     seed = s.polygon_seed if seed is None else seed
     rim = wear.accumulate_passes(t[sel], theta, np.sum(rate, axis=1), half_length, passes, seed,
@@ -664,14 +679,14 @@ def assessment_summary(scenario: Any, data: Mapping[str, np.ndarray], metrics: M
         return {**out, "assessment_notes": ["the results hold no contact force_track rows"]}
     series = assessment_series(data, settings)
     section = (track.curve_start, track.curve_start + track.curve_length)
-    inner = track.inner_side
+    inner = names.roles_of(data, track.inner_side)["inner_leading_wheel"]
     out["assessment"] = _noted(notes, "assessment", lambda: assessment_metrics(
-        data, series, inner, track.outer_side, a, settings, section))
+        data, series, a, settings, section))
     f = metrics.get("vibration_frequency_hz")
     out["cycle_energy"] = _noted(notes, "cycle_energy", lambda: cycle_energy_metrics(
         data, inner, f, metrics.get("self_excited"), a))
     poly = _noted(notes, "polygon", lambda: polygon_metrics(
-        data, f"leading_{inner}", s.curve_entry_time, f, settings))
+        data, inner, s.curve_entry_time, f, settings))
     out["polygon"] = None if poly is None else poly[0]
     out["assessment_notes"] = notes
     return out

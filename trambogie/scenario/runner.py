@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
+from trambogie.bogie import names
 from trambogie.scenario.config import Scenario, bogie_module, dump_toml, tables_of
 from trambogie.scenario.metrics import AnalysisSettings, assessment_summary, run_metrics
 from trambogie.scenario.results import ResultsWriter
@@ -239,8 +240,7 @@ def run_scenario(
         try:
             model = build_model(scenario)
             install_guards(scenario, model)
-            writer.static = {"body_names": list(model.body_names),
-                             "wheel_names": list(model.wheel_names)}
+            writer.static = names.part_names(model)
             timings[phase] = time.perf_counter() - t0
             phase, t0 = "static_equilibrium_s", time.perf_counter()
             model.static_equilibrium()
@@ -275,7 +275,7 @@ def _summary(scenario: Scenario, track, writer: ResultsWriter, status: str, mess
     n = len(writer)
     t_sim = float(data["t"][-1]) if n else 0.0
     steps = int(data["step"][-1]) if n and "step" in data else None
-    metrics = (run_metrics(data, track.inner_side, track.outer_side,
+    metrics = (run_metrics(data, names.roles_of(data, track.inner_side),
                            AnalysisSettings.from_scenario(s))
                if n else {"metric_notes": ["no samples saved"]})
     if n > 2:
@@ -305,5 +305,6 @@ def _summary(scenario: Scenario, track, writer: ResultsWriter, status: str, mess
                    "spectral_radius": s.spectral_radius, "output_period": s.output_period},
         "inner_side": track.inner_side,
         "outer_side": track.outer_side,
+        **names.summary_names(writer.static),
         **context,
     }
