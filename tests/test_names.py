@@ -98,3 +98,13 @@ def test_legacy_keys_map_onto_todays():
     assert new["axle_names"] == list(ONE) and new["aoa.bogie1.axle1"] == 1.0
     assert nm.roles_of(new, "right")["inner_leading_wheel"] == "bogie1.axle1.right"
     assert nm.upgrade_legacy(new) == new
+
+
+def test_body_kinds():
+    axles = nm.default_axle_names((2, 2))
+    kinds = {b: nm.body_kind(b, axles) for b in nm.body_names(axles)}
+    assert kinds["carbody"] == "carbody" and kinds["bogie2.frame"] == "frame"
+    assert kinds["bogie2.axle1"] == "axle" and kinds["bogie1.axle2.right.rim"] == "rim"
+    assert nm.body_kind("bogie1.axle1.left.wheel") == "wheel"
+    assert nm.body_kind("bogie1.axle1") == "axle"
+    assert nm.wheel_of_body("bogie1.axle2.right.hub") == "bogie1.axle2.right"

@@ -115,6 +115,40 @@ def body_names(axle_names: Sequence[str], carbodies: Sequence[str] = (CARBODY,),
     return tuple(names)
 
 
+BODY_KINDS = ("carbody", FRAME, "axle") + RESILIENT_PARTS + RIGID_PARTS
+
+
+def body_kind(body: str, axle_names: Iterable[str] = ()) -> str:
+    """What body name ``body`` names: ``frame`` (``<bogie>.frame``), ``hub``, ``rim`` or
+    ``wheel`` (``<wheel>.<part>``), ``axle`` (one of ``axle_names``; without them, any
+    ``<bogie>.axle<n>``), else ``carbody`` (a name without a dot)."""
+    head, dot, last = body.rpartition(".")
+    if dot and last == FRAME:
+        return FRAME
+    if dot and last in RESILIENT_PARTS + RIGID_PARTS and head.rpartition(".")[2] in SIDES:
+        return last
+    axles = set(axle_names)
+    if body in axles or (not axles and dot and last.startswith("axle")):
+        return "axle"
+    return "carbody" if not dot else "other"
+
+
+def wheel_of_body(body: str) -> str:
+    """The wheel of a wheel body ``<wheel>.hub|rim|wheel``."""
+    wheel, _, part = body.rpartition(".")
+    if part not in RESILIENT_PARTS + RIGID_PARTS:
+        raise ParameterError(f"names: body {body!r} is not a wheel's hub, rim or wheel")
+    axle_of(wheel)
+    return wheel
+
+
+def role_label(part: str, roles: Mapping[str, str]) -> str:
+    """``part`` with the roles it plays, for labels: ``bogie1.axle1.left (inner leading)``."""
+    played = [k.removesuffix("_wheel").removesuffix("_axle").replace("_", " ")
+              for k, v in roles.items() if v == part]
+    return f"{part} ({', '.join(played)})" if played else part
+
+
 def split_key(key: str) -> tuple[str, str]:
     """(quantity, part) of a sample key ``<quantity>.<part>``; part '' for a key without a
     part (``t``, ``yRc_dot``)."""
@@ -245,6 +279,6 @@ def upgrade_legacy(data: Mapping[str, Any]) -> dict[str, Any]:
 
 __all__ = ["SIDES", "CARBODY", "ROLE_KEYS", "bogie_name", "axle_name", "wheel_name",
            "frame_name", "bogie_of", "axle_of", "side_of", "default_axle_names", "wheel_names",
-           "bogie_names", "wheel_body_names", "body_names", "split_key", "resolve_roles",
-           "roles_table", "roles_of", "part_names", "summary_names",
-           "LEGACY_PARTS", "legacy_key", "upgrade_legacy"]
+           "bogie_names", "wheel_body_names", "body_names", "body_kind", "wheel_of_body",
+           "role_label", "split_key", "resolve_roles", "roles_table", "roles_of", "part_names",
+           "summary_names", "LEGACY_PARTS", "legacy_key", "upgrade_legacy"]

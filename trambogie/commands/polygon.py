@@ -17,6 +17,7 @@ import json
 import math
 from pathlib import Path
 
+from trambogie.bogie import names
 from trambogie.errors import UserError
 
 def register(sub) -> None:
@@ -33,7 +34,7 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=None, metavar="S",
                    help="seed of the random entry phases (default: the scenario's polygon_seed)")
     p.add_argument("--wheel", default=None, metavar="W",
-                   help="wheel, e.g. leading_left (default: the inner leading wheel)")
+                   help="wheel, e.g. bogie1.axle1.left (default: the inner leading wheel)")
     p.add_argument("--from", dest="t_from", type=float, default=None, metavar="T",
                    help="start of the accumulated record [s] (default: the curve entry)")
     p.add_argument("--figure", default=None, metavar="FILE",
@@ -55,7 +56,7 @@ def _load(results: Path) -> tuple[dict, dict]:
     import numpy as np
 
     with np.load(series_path, allow_pickle=False) as npz:
-        data = {k: npz[k] for k in npz.files}
+        data = names.upgrade_legacy({k: npz[k] for k in npz.files})
     return summary, data
 
 
@@ -77,7 +78,8 @@ def run(args) -> int:
             raise UserError(f"polygon: --{name} {value}: must be >= {1 if name == 'passes' else 0}")
     summary, data = _load(results)
     settings = _settings(summary, results)
-    wheel = args.wheel or f"leading_{summary.get('inner_side', 'left')}"
+    inner = summary.get("inner_side", "left")
+    wheel = args.wheel or names.roles_of(data, inner)["inner_leading_wheel"]
     wheels = [str(w) for w in data.get("wheel_names", [])]
     if wheel not in wheels:
         raise UserError(f"polygon: --wheel {wheel!r}: not a wheel of this run ({', '.join(wheels)})")

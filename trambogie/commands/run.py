@@ -101,9 +101,10 @@ def _assessment_lines(summary: dict) -> list[str]:
         lines.append(f"yq_max = {v['yq_max']:.3f} ({wheel}; Nadal limit "
                      f"{'n/a' if nadal is None else format(nadal, '.3f')})")
     axles = (summary.get("assessment") or {}).get("axles") or {}
-    if "leading" in axles:
-        lines.append(f"guiding_force_leading max |sum Y| = "
-                     f"{axles['leading']['guiding_force_max_abs_N']:.0f} N")
+    leading = (summary.get("roles") or {}).get("leading_axle")
+    if leading in axles:
+        lines.append(f"guiding_force_leading ({leading}) max |sum Y| = "
+                     f"{axles[leading]['guiding_force_max_abs_N']:.0f} N")
     poly = summary.get("polygon") or {}
     if poly:
         pred = poly.get("predicted_order_eq24")

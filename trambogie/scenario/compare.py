@@ -75,6 +75,7 @@ from pathlib import Path
 from typing import Any
 
 from trambogie import __version__
+from trambogie.bogie import names
 from trambogie.errors import UserError
 from trambogie.jsonable import to_jsonable
 from trambogie.params import ParameterError, as_dict
@@ -90,7 +91,6 @@ DEFAULT_SETTLE_S = 0.5             # s, as `trambogie reduce` (settle check ther
 DEFAULT_PERTURBATION_VR = 0.01     # m/s, Δẏ_R of the minimal simulation (its library default)
 MINIMAL_GROWTH_SPAN = 12.0         # e-folds of a growing minimal mode simulated (reaches its cycle)
 MAX_MINIMAL_S = 60.0               # s, longest minimal simulation
-INNER_CONTACT = "contact_leading_{inner}"
 STRUCTURE_KEYS = ("mA", "mR", "cA", "cR", "dA", "dR")
 FINISHED_RUN = ("completed", "diverged", "derailed", "non_finite")  # deterministic ends
 # relative frequency within which two linearisations of one state give "the same" mode (they
@@ -365,6 +365,8 @@ def reduction_stage(scenario: Scenario, out_dir: Path, options: CompareOptions,
         "operating_point": red.point.as_dict(),
         "inner_side": model.track.inner_side,
         "outer_side": model.track.outer_side,
+        "axle_names": list(model.axle_names),
+        "roles": model.roles,
         "contact_modes": {k: cm.as_dict() for k, cm in labelled.items()},
         "spectrum": spectrum,
         "timings_s": timings,
@@ -509,9 +511,11 @@ def compared_simulation(own: Mapping[str, Any], as_detailed: Mapping[str, Any],
 
 # ---- the comparison row and the reasons of a disagreement ------------------------------
 
-def inner_contact(inner_side: str) -> str:
-    """Budget name of the inner leading wheel's contact."""
-    return INNER_CONTACT.format(inner=inner_side)
+def inner_contact(reduction: Mapping[str, Any]) -> str:
+    """Budget name of the inner leading wheel's contact in a reduction's results (its
+    ``roles``, :func:`trambogie.bogie.names.resolve_roles`)."""
+    wheel = names.roles_of(reduction, reduction.get("inner_side"))["inner_leading_wheel"]
+    return f"contact_{wheel}"
 
 
 def _elements(budget: Mapping[str, float]) -> dict[str, float]:
@@ -697,7 +701,7 @@ def disagreement_reason(reduction: Mapping[str, Any], detailed: Mapping[str, Any
     the deciding mode's budget), ``deciding_mode``, ``sign_flip``
     (:func:`sign_flipping_elements`), ``swaps`` (:func:`damping_swaps`) and ``findings``.
     """
-    inner = inner_contact(reduction["inner_side"])
+    inner = inner_contact(reduction)
     to_unstable = bool(minimal["unstable"])
     mode = deciding_mode(reduction, detailed)
     findings = _mode_findings(reduction, detailed, minimal, mode)
@@ -812,7 +816,7 @@ def compare_row(variant: Variant, reduction: Mapping[str, Any], detailed: Mappin
         "reduced_parameters": reduction["parameters"],
         "damping_budget_mode1": None if mode1 is None else mode1.get("damping_budget"),
         "mode1_gap": (None if not (mode1 and mode1.get("damping_budget")) else damping_swaps(
-            mode1, minimal["contact_referred"]["modes"][0], inner_contact(reduction["inner_side"]))),
+            mode1, minimal["contact_referred"]["modes"][0], inner_contact(reduction))),
         "detailed_linear": {"mode1": mode1, "mode2": reduction["contact_modes"].get("rim"),
                             "growing_modes": [m for m in reduction["spectrum"]
                                               if m["growth_rate_per_s"] > 0]},

@@ -201,21 +201,24 @@ def _check(base: Path, params: dict[str, Any], options: CurvingOptions) -> None:
 
 # ---- settling ------------------------------------------------------------------------------
 class Monitor:
-    """Collects the monitored quantities of the samples of one chunk."""
+    """Collects the monitored quantities of the samples of one chunk; the columns are named
+    by role (``aoa_leading``, ``N_leading_inner_tread``, ...), the samples' keys by the part
+    that plays it (``roles``: :func:`trambogie.bogie.names.resolve_roles`)."""
 
-    def __init__(self, track) -> None:
+    def __init__(self, track, roles: dict[str, str]) -> None:
         self.track = track
         self.outward = -track.sign  # track-lateral y of "towards the outer rail"
-        side = {"outer": track.outer_side, "inner": track.inner_side}
-        self.names = {pos: f"{pos.split('_')[0]}_{side[pos.split('_')[1]]}" for pos in POSITIONS}
+        # position "leading_outer" -> role "outer_leading_wheel" -> e.g. "bogie1.axle1.right"
+        self.names = {pos: roles["{1}_{0}_wheel".format(*pos.split("_"))] for pos in POSITIONS}
+        self.axles = {"leading": roles["leading_axle"], "trailing": roles["trailing_axle"]}
         self.rows: list[dict[str, Any]] = []
 
     def __call__(self, smp: dict[str, Any]) -> None:
-        row = {"t": smp["t"], "aoa_leading": smp["aoa.leading"],
-               "aoa_trailing": smp["aoa.trailing"], "yRc_dot": smp["yRc_dot"]}
-        for axle in ("leading", "trailing"):
-            x, y = smp[f"body.axle_{axle}.position"][:2]
-            row[f"offset_{axle}"] = self.outward * self.track.project(float(x), float(y))[1]
+        row = {"t": smp["t"], "aoa_leading": smp[f"aoa.{self.axles['leading']}"],
+               "aoa_trailing": smp[f"aoa.{self.axles['trailing']}"], "yRc_dot": smp["yRc_dot"]}
+        for role, axle in self.axles.items():
+            x, y = smp[f"body.{axle}.position"][:2]
+            row[f"offset_{role}"] = self.outward * self.track.project(float(x), float(y))[1]
         for pos, wheel in self.names.items():
             normal = np.asarray(smp[f"contact.{wheel}.normal_force"], float)
             for k, slot in enumerate(SLOTS):
@@ -277,7 +280,7 @@ def settle(scenario, options: CurvingOptions) -> tuple[Any, dict[str, Any], dict
     t_max = settle_time_limit({"radius": s.radius, "speed": s.speed,
                                "transition_length": s.transition_length}, options)
     model = settled_in_curve(scenario, min(entry_run / s.speed, t_max))
-    monitor = Monitor(track)
+    monitor = Monitor(track, model.roles)
     chunk = min(max(options.chunk_distance / s.speed, options.chunk_min_time),
                 options.chunk_max_time)
     history: list[dict[str, Any]] = []

@@ -33,7 +33,7 @@ VRC = "plots/vRc"
 CHARACTERISTIC = "characteristic"
 SPECTRUM = "spectrum"
 SUMMARY = "summary"
-FOLLOW = "world/bodies/frame"  # the 3D camera follows the bogie frame along the track
+FOLLOW = "world/bodies/bogie1.frame"  # the 3D camera follows the (leading) bogie frame
 TIMELINE = "sim_time"
 # The camera's start relative to the bogie frame [m] (global axes, z up; the viewer keeps
 # this offset while it tracks the frame): behind, to the right and above, about 8.5 m away,
@@ -55,12 +55,14 @@ class ViewHints:
     cursor_window : half width [s] of the ẏ_Rc view around the time cursor (a few periods
         of the oscillation, so its wave form shows; the whole-record view packs a 50 Hz
         oscillation into a band).
+    follow : entity path the 3D camera tracks (the leading bogie's frame).
     """
 
     characteristic: Bounds2D | None = None
     spectrum: Bounds2D | None = None
     frame_start: tuple[float, float, float] | None = None
     cursor_window: float = DEFAULT_CURSOR_WINDOW
+    follow: str = FOLLOW
 
 
 def _bounds(b: Bounds2D | None) -> rrb.VisualBounds2D | None:
@@ -98,11 +100,11 @@ def _panels() -> tuple:
 
 def _eye(hints: ViewHints) -> rrb.EyeControls3D:
     if hints.frame_start is None:
-        return rrb.EyeControls3D(tracking_entity=FOLLOW)
+        return rrb.EyeControls3D(tracking_entity=hints.follow)
     target = tuple(float(v) for v in hints.frame_start)
     position = tuple(t + o for t, o in zip(target, EYE_OFFSET, strict=True))
     return rrb.EyeControls3D(position=position, look_target=target, eye_up=(0.0, 0.0, 1.0),
-                             tracking_entity=FOLLOW)
+                             tracking_entity=hints.follow)
 
 # (entity path, tab title) of the time-series tabs
 POLYGON = "plots/polygon_orders"  # order spectrum of the inner leading rim's wear

@@ -30,6 +30,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from trambogie import signals
+from trambogie.bogie import names
 from trambogie.errors import UserError
 from trambogie.params import ParameterError
 
@@ -223,34 +224,43 @@ def figure_comparison(result: Mapping[str, Any]) -> Figure:
     return fig
 
 
-def element_group(element: str, inner: str) -> str:
-    """The group of a budget element in ``budget.png`` (``inner``: the inner side)."""
-    if element.startswith("contact_leading_"):
-        return "inner leading contact" if element.endswith(inner) else "outer leading contact"
-    for prefix, name in (("contact_trailing", "trailing contacts"),
-                         ("layer_leading", "leading wheels' layers"),
-                         ("layer_trailing", "trailing wheels' layers"),
-                         ("primary_leading", "leading primaries"),
-                         ("primary_trailing", "trailing primaries")):
-        if element.startswith(prefix):
-            return name
+def element_group(element: str, roles: Mapping[str, str]) -> str:
+    """The group of a budget element in ``budget.png`` by the role of its part (``roles``:
+    :func:`trambogie.bogie.names.resolve_roles`; element names ``contact_<wheel>``,
+    ``layer_<wheel>``, ``primary_<axle>_<±1>``)."""
+    kind, _, part = element.partition("_")
+    if kind == "contact":
+        if part == roles.get("inner_leading_wheel"):
+            return "inner leading contact"
+        if part == roles.get("outer_leading_wheel"):
+            return "outer leading contact"
+    if kind in ("contact", "layer", "primary") and part:
+        axle = names.axle_of(part) if kind != "primary" else part.rpartition("_")[0]
+        # the leading axle's two contacts are named above
+        role = ("leading" if axle == roles.get("leading_axle") else
+                "trailing" if axle == roles.get("trailing_axle") else "other")
+        return {"contact": f"{role} contacts", "layer": f"{role} wheels' layers",
+                "primary": f"{role} primaries"}[kind]
     return "secondary, traction, rest"
 
 
 GROUP_ORDER = ("inner leading contact", "outer leading contact", "trailing contacts",
-               "leading wheels' layers", "trailing wheels' layers", "leading primaries",
-               "trailing primaries", "secondary, traction, rest")
+               "other contacts", "leading wheels' layers", "trailing wheels' layers",
+               "other wheels' layers", "leading primaries", "trailing primaries",
+               "other primaries", "secondary, traction, rest")
+OTHER_GROUPS = ("other contacts", "other wheels' layers", "other primaries")  # > 2 axles
 
 
 def budget_groups(row: Mapping[str, Any]) -> dict[str, float]:
     """Mode 1's damping budget [N s/m] summed per group of :func:`element_group`."""
     budget = row.get("damping_budget_mode1") or {}
-    inner = row["reduction"]["inner_side"]
+    reduction = row["reduction"]
+    roles = names.roles_of(reduction, reduction.get("inner_side"))
     out = dict.fromkeys(GROUP_ORDER, 0.0)
     for element, value in budget.items():
         if element != "total":
-            out[element_group(element, inner)] += float(value)
-    return out
+            out[element_group(element, roles)] += float(value)
+    return {k: v for k, v in out.items() if v or k not in OTHER_GROUPS}
 
 
 def figure_budget(result: Mapping[str, Any]) -> Figure:

@@ -33,11 +33,13 @@ from __future__ import annotations
 import math
 import sys
 import uuid
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import rerun as rr
 
+from trambogie.bogie import names
 from trambogie.errors import UserError
 from trambogie.minimal.params import MinimalParams
 from trambogie.viz import blueprint as bp
@@ -54,8 +56,10 @@ AGGREGATION = rr.components.AggregationPolicy.MinMax  # of every time series, se
 CURSOR_PERIODS = 5  # periods of the Welch peak either side of the cursor in the ẏ_Rc zoom
 # Per-wheel series (creepage, creep and normal force): one hue per wheel, the slots
 # (tread, flange, flange back) in a full, a dark and a light shade of it.
-WHEEL_COLOURS = {"leading_left": (30, 110, 230), "leading_right": (220, 50, 40),
-                 "trailing_left": (30, 160, 60), "trailing_right": (150, 60, 190)}
+# by the wheel's place in the run's wheel names (axle by axle, left then right)
+WHEEL_PALETTE = ((30, 110, 230), (220, 50, 40), (30, 160, 60), (150, 60, 190),
+                 (0, 170, 170), (230, 140, 0), (120, 80, 40), (200, 60, 160))
+DEFAULT_WHEELS = names.wheel_names(names.default_axle_names((2,)))
 SLOT_SHADES = (1.0, 0.55, 1.6)
 COLOURS = {"measured": (30, 120, 220), "envelope": (240, 130, 0), "amp23": (220, 30, 30),
            "amp21": (150, 30, 150), "law": (140, 140, 140), "exploited": (255, 120, 0),
@@ -141,13 +145,14 @@ def view_hints(run: rd.Run, params: MinimalParams | None = None) -> bp.ViewHints
     if shape is not None:
         x_top, height = float(shape[0][-1, 0]), float(-shape[0][:, 1].min())
         spectrum = ((-0.05 * x_top, 1.05 * x_top), (-1.15 * height, 0.15 * height))
-    frame = run.data.get("body.frame.position")
+    follow = names.frame_name(names.bogie_of(run.roles["leading_axle"]))
+    frame = run.data.get(f"body.{follow}.position")
     start = None if frame is None else tuple(float(v) for v in np.asarray(frame)[0])
     window = bp.DEFAULT_CURSOR_WINDOW
     if math.isfinite(f_peak) and f_peak > 0:
         window = min(CURSOR_PERIODS / f_peak, 0.5 * float(run.t[-1] - run.t[0]))
     return bp.ViewHints(characteristic=characteristic, spectrum=spectrum, frame_start=start,
-                        cursor_window=window)
+                        cursor_window=window, follow=f"world/bodies/{follow}")
 
 
 # ---- sinks --------------------------------------------------------------------------------
@@ -397,16 +402,22 @@ def summary_markdown(run: rd.Run, osc: rd.Oscillation, pred: dict[str, float] | 
 
 
 # ---- detailed-run series ------------------------------------------------------------------
-def series_colour(wheel: str, slot: int) -> tuple[int, int, int]:
-    """Colour of a wheel's contact-slot series: the wheel's hue, shaded by slot."""
-    base = np.array(WHEEL_COLOURS.get(wheel, (120, 120, 120)), dtype=float)
+def series_colour(wheel: str, slot: int, wheels: Sequence[str] = DEFAULT_WHEELS
+                  ) -> tuple[int, int, int]:
+    """Colour of a wheel's contact-slot series: the hue of the wheel's place in ``wheels``
+    (the run's wheel names), shaded by slot."""
+    hue = (WHEEL_PALETTE[wheels.index(wheel) % len(WHEEL_PALETTE)] if wheel in wheels
+           else (120, 120, 120))
+    base = np.array(hue, dtype=float)
     shade = SLOT_SHADES[slot % len(SLOT_SHADES)]
     rgb = base * shade if shade <= 1.0 else 255.0 - (255.0 - base) / shade
     return tuple(int(round(c)) for c in np.clip(rgb, 0.0, 255.0))
 
 
 def _log_detailed_series(rec: rr.RecordingStream, run: rd.Run) -> None:
-    """Per-wheel contact quantities (active slots only), angles of attack, axle bending."""
+    """Per-wheel contact quantities (active slots only), angles of attack, axle bending
+    (entity paths by part name, labels with the roles the part plays)."""
+    roles = run.roles
     for wheel in run.wheels:
         key = f"contact.{wheel}"
         if f"{key}.active" not in run.data:
@@ -423,13 +434,15 @@ def _log_detailed_series(rec: rr.RecordingStream, run: rd.Run) -> None:
             idx = _indexes(run, rows)
             for group, values in series.items():
                 _scalars(rec, f"plots/{group}/{wheel}/{slot}", idx, values[rows, k],
-                         colour=series_colour(wheel, k), name=f"{wheel} {slot}")
+                         colour=series_colour(wheel, k, run.wheels),
+                         name=f"{names.role_label(wheel, roles)} {slot}")
     full = _indexes(run)
-    for axle in ("leading", "trailing"):
-        _scalars(rec, f"plots/aoa/{axle}", full, run[f"aoa.{axle}"], name=f"{axle} wheelset")
+    for axle in run.axles:
+        label = names.role_label(axle, roles)
+        _scalars(rec, f"plots/aoa/{axle}", full, run[f"aoa.{axle}"], name=label)
         if f"axle.{axle}.bending" in run.data:
             _scalars(rec, f"plots/bending/{axle}", full, run[f"axle.{axle}.bending"],
-                     name=f"{axle} axle")
+                     name=label)
 
 
 # ---- safety and wear (issue 14) -------------------------------------------------------------
@@ -448,27 +461,27 @@ def _log_assessment(rec: rr.RecordingStream, run: rd.Run) -> None:
     for wheel in run.wheels:
         if f"wheel.{wheel}.yq" not in series:
             continue
-        colour = series_colour(wheel, 0)
+        colour = series_colour(wheel, 0, run.wheels)
         yq = np.nan_to_num(series[f"wheel.{wheel}.yq"], nan=0.0)
         _scalars(rec, f"plots/yq/{wheel}/yq", full, yq, colour=colour, name=f"{wheel} Y/Q")
         nadal = series[f"wheel.{wheel}.nadal"]
         flange = np.isfinite(nadal)
         if flange.any():
             _scalars(rec, f"plots/yq/{wheel}/nadal", _indexes(run, flange), nadal[flange],
-                     colour=series_colour(wheel, 2), name=f"{wheel} Nadal limit")
+                     colour=series_colour(wheel, 2, run.wheels), name=f"{wheel} Nadal limit")
         tg = series[f"contact.{wheel}.tgamma"]
         active = np.asarray(run[f"contact.{wheel}.active"], dtype=bool)
         for k in range(tg.shape[1]):
             if active[:, k].any():
                 slot = rd.SLOTS[k] if k < len(rd.SLOTS) else f"slot{k}"
                 _scalars(rec, f"plots/tgamma/{wheel}/{slot}", _indexes(run, active[:, k]),
-                         tg[active[:, k], k], colour=series_colour(wheel, k),
+                         tg[active[:, k], k], colour=series_colour(wheel, k, run.wheels),
                          name=f"{wheel} {slot}")
-    for axle in ("leading", "trailing"):
+    for axle in run.axles:
         key = f"axle.{axle}.guiding_force"
         if key in series:
             _scalars(rec, f"plots/guiding_force/{axle}", full, series[key],
-                     name=f"{axle} wheelset")
+                     name=names.role_label(axle, run.roles))
     poly = run.summary.get("polygon")
     if isinstance(poly, dict) and poly.get("amplitude_m"):
         rec.log(bp.POLYGON, rr.BarChart(np.asarray(poly["amplitude_m"][1:], dtype=float) * 1e9),

@@ -14,7 +14,7 @@ Quantities and their sources
   offset, :attr:`Oscillation.centre` (the median over the last third of the observed
   phase), and envelopes, amplitudes and predictions are drawn about the centre.
 - Inner-wheel creepage / creep force / normal force: detailed tread slot 0 of
-  ``contact.leading_<inner>`` (lateral components, index 1); minimal ``creepage`` (ν_y of
+  ``contact.<inner leading wheel>`` (lateral components, index 1); minimal ``creepage`` (ν_y of
   eq. 3), ``Fy`` and the constant F_N.  Inner side: ``left`` for a left curve (the default,
   see :mod:`trambogie.track`).
 - Predictions of the minimal model (:func:`prediction`): growth rate of eq. (19),
@@ -44,16 +44,15 @@ from typing import Any
 import numpy as np
 from scipy.signal import welch
 
+from trambogie.bogie import names
 from trambogie.errors import UserError
 from trambogie.minimal.params import MinimalParams, load_minimal
 from trambogie.params import as_dict, with_values
 
 DETAILED, MINIMAL = "detailed", "minimal"
-WHEELS = ("leading_left", "leading_right", "trailing_left", "trailing_right")
 SLOTS = ("tread", "flange", "flange_back")
-_REQUIRED = {
-    DETAILED: ("t", "step", "track_s", "body_names", "wheel_names", "yRc_dot",
-               "aoa.leading", "aoa.trailing"),
+_REQUIRED = {  # and a detailed run's aoa.<axle> of each of its axles
+    DETAILED: ("t", "step", "track_s", "body_names", "wheel_names", "yRc_dot"),
     MINIMAL: ("t", "yA", "yR", "vA", "vR", "creepage", "Fy"),
 }
 ANCHOR_FRACTION = 0.1  # of the limit-cycle amplitude, see the module docstring
@@ -111,6 +110,20 @@ class Run:
     def wheels(self) -> list[str]:
         return [str(w) for w in self.data.get("wheel_names", [])]
 
+    @property
+    def axles(self) -> list[str]:
+        """Axle names in running order (:mod:`trambogie.bogie.names`)."""
+        return [str(a) for a in self.data.get("axle_names", [])]
+
+    @property
+    def roles(self) -> dict[str, str]:
+        """The parts that play the roles (leading axle, inner leading wheel, ...): the run's
+        own ``roles``, else resolved from its axle names and curve direction."""
+        for source in (self.data, self.summary):
+            if source.get("roles") is not None and len(source["roles"]):
+                return names.roles_of(source)
+        return names.roles_of(self.data, inner_side(self))
+
 
 @dataclass(frozen=True)
 class Oscillation:
@@ -153,7 +166,8 @@ def load_run(results_dir: str | Path) -> Run:
             raise UserError(f"{path}: not a results directory (missing {f.name})")
     try:
         with np.load(npz_path, allow_pickle=False) as npz:
-            data = {k: npz[k] for k in npz.files}
+            # results written before issue 12 load under today's part names
+            data = names.upgrade_legacy({k: npz[k] for k in npz.files})
     except (OSError, ValueError) as exc:
         raise UserError(f"{npz_path}: cannot read: {exc}") from None
     try:
@@ -174,7 +188,10 @@ def load_run(results_dir: str | Path) -> Run:
 
 
 def _check_arrays(source: Path, data: dict[str, np.ndarray], kind: str) -> None:
-    for key in _REQUIRED[kind]:
+    required = list(_REQUIRED[kind])
+    if kind == DETAILED:
+        required += [f"aoa.{a}" for a in data.get("axle_names", [])]
+    for key in required:
         if key not in data:
             raise UserError(f"{source}: missing array {key!r} of a {kind} run")
     n = data["t"].shape[0]
@@ -243,9 +260,10 @@ def _leading_axle_x_at_entry(run: Run) -> float | None:
     if t_entry is None:
         return None
     i = min(int(np.searchsorted(run.t, t_entry)), run.t.size - 1)
-    if "axle.leading.centreline" in run.data:
-        return float(np.mean(run.data["axle.leading.centreline"][i, :, 0]))
-    hubs = [f"body.hub_leading_{side}.position" for side in ("left", "right")]
+    leading = run.roles["leading_axle"]
+    if f"axle.{leading}.centreline" in run.data:
+        return float(np.mean(run.data[f"axle.{leading}.centreline"][i, :, 0]))
+    hubs = [f"body.{names.wheel_name(leading, side)}.hub.position" for side in names.SIDES]
     if all(h in run.data for h in hubs):
         return float(np.mean([run.data[h][i, 0] for h in hubs]))
     return None
@@ -368,7 +386,7 @@ def oscillation(run: Run, params: MinimalParams | None = None) -> Oscillation:
             V0 = p.Omega * (p.rC * math.cos(p.gamma) - float(np.median(run["yR"])))
         return Oscillation(run.t, run["vR"], run["creepage"], run["Fy"],
                            np.full(run.t.shape, p.FN), float(V0), float(run.t[0]), "inner")
-    wheel = f"leading_{inner_side(run)}"
+    wheel = run.roles["inner_leading_wheel"]
     key = f"contact.{wheel}"
     t0 = run.summary.get("curve_entry_time_s")
     osc = Oscillation(

@@ -32,6 +32,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from trambogie.bogie import names
 from trambogie.viz import run_data as rd
 
 DPI = 120
@@ -297,8 +298,9 @@ def figure_curve_entry(run: rd.Run) -> Figure:
     fig, (ax_aoa, ax_fn) = _new(2, 3.2)
     t = run.t
     t_entry = run.summary.get("curve_entry_time_s")
-    for axle in ("leading", "trailing"):
-        ax_aoa.plot(t, run[f"aoa.{axle}"], lw=1.0, label=f"{axle} wheelset")
+    roles = run.roles
+    for axle in run.axles:
+        ax_aoa.plot(t, run[f"aoa.{axle}"], lw=1.0, label=names.role_label(axle, roles))
     for wheel in run.wheels:
         key = f"contact.{wheel}.normal_force"
         if key not in run.data:
@@ -307,7 +309,7 @@ def figure_curve_entry(run: rd.Run) -> Figure:
         for k in range(FN.shape[1]):
             if np.any(FN[:, k] > 0):
                 slot = rd.SLOTS[k] if k < len(rd.SLOTS) else f"slot {k}"
-                ax_fn.plot(t, FN[:, k], lw=0.8, label=f"{wheel} {slot}")
+                ax_fn.plot(t, FN[:, k], lw=0.8, label=f"{names.role_label(wheel, roles)} {slot}")
     for ax, label in ((ax_aoa, "angle of attack [rad]"), (ax_fn, "normal force [N]")):
         if t_entry is not None:
             ax.axvline(t_entry, color="k", ls="-.", lw=0.8, label="curve entry")

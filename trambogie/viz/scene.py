@@ -43,6 +43,7 @@ import numpy as np
 import rerun as rr
 from scipy.spatial.transform import Rotation
 
+from trambogie.bogie import names
 from trambogie.viz.run_data import Run, find_key, track_of
 
 FORCE_SCALE = 1.0 / 50e3  # m per N: a 35 kN normal force is a 0.7 m arrow
@@ -92,8 +93,9 @@ def centre_line(run: Run) -> tuple[np.ndarray, np.ndarray, float, np.ndarray | N
 
 
 def _centre_line_from_contacts(run: Run):
-    left = run["contact.leading_left.position"][:, 0]
-    right = run["contact.leading_right.position"][:, 0]
+    leading = run.roles["leading_axle"]
+    left = run[f"contact.{names.wheel_name(leading, 'left')}.position"][:, 0]
+    right = run[f"contact.{names.wheel_name(leading, 'right')}.position"][:, 0]
     mid = 0.5 * (left + right)
     arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(mid, axis=0), axis=1))]
     keep = np.searchsorted(arc, np.arange(0.0, arc[-1] + 1e-9, 0.5))
@@ -158,20 +160,28 @@ def log_track(rec: rr.RecordingStream, run: Run) -> None:
 
 
 # ---- bodies -------------------------------------------------------------------------------
-def _kind(name: str) -> str:
-    for kind in ("carbody", "frame", "hub", "rim", "axle"):
-        if name.startswith(kind):
-            return kind
-    return "other"
+def _kind(run: Run, name: str) -> str:
+    """Drawing kind of body ``name`` (:func:`trambogie.bogie.names.body_kind`; a rigid
+    wheel is drawn as a rim)."""
+    kind = names.body_kind(name, run.axles)
+    return "rim" if kind == "wheel" else kind
+
+
+def _wheel_centre_key(run: Run, wheel: str) -> str:
+    """Position key of the body that carries ``wheel``'s tread: its rim (rigid: the wheel)."""
+    keys = [f"body.{wheel}.{part}.position" for part in ("rim", "wheel")]
+    return next((k for k in keys if k in run.data), keys[0])
 
 
 def _axle_direction(run: Run, wheel: str) -> np.ndarray:
     """Unit vector right → left wheel of the wheelset of ``wheel`` at t[0]."""
-    axle = wheel.rsplit("_", 1)[0]
+    axle = names.axle_of(wheel)
     pos = {}
-    for side in ("left", "right"):
-        for prefix in ("hub", "rim"):
-            key = f"body.{prefix}_{axle}_{side}.position"
+    for side in names.SIDES:
+        other = names.wheel_name(axle, side)
+        bodies = names.wheel_body_names(other) + names.wheel_body_names(other, resilient=False)
+        for body in bodies:
+            key = f"body.{body}.position"
             if key in run.data:
                 pos[side] = run.data[key][0]
                 break
@@ -183,7 +193,7 @@ def _axle_direction(run: Run, wheel: str) -> np.ndarray:
 
 def spin_axis_index(run: Run, name: str) -> int:
     """Local axis (0, 1, 2) of a wheel body most aligned with its wheelset axle at t[0]."""
-    wheel = name.split("_", 1)[1]
+    wheel = names.wheel_of_body(name)
     R0 = run[f"body.{name}.rotation"][0]
     return int(np.argmax(np.abs(R0.T @ _axle_direction(run, wheel))))
 
@@ -230,7 +240,7 @@ def _spoke(axis: int, size: tuple[float, float]) -> rr.LineStrips3D:
 
 def rim_display_positions(run: Run, rim: str, exaggeration: float) -> np.ndarray:
     """Rim positions with the rim-to-hub displacement exaggerated (see module docstring)."""
-    hub = "hub_" + rim.split("_", 1)[1]
+    hub = names.wheel_body_names(names.wheel_of_body(rim))[0]
     p_rim = run[f"body.{rim}.position"]
     if f"body.{hub}.position" not in run.data:
         return p_rim
@@ -246,7 +256,7 @@ def log_bodies(rec: rr.RecordingStream, run: Run, indexes: list,
     axes: dict[str, np.ndarray] = {}
     half_sizes, cylinders = geometry(run)
     for name in run.names:
-        kind = _kind(name)
+        kind = _kind(run, name)
         if kind == "axle" or f"body.{name}.position" not in run.data:
             continue  # axles are drawn as deformed centre lines
         R = run[f"body.{name}.rotation"]
@@ -256,7 +266,7 @@ def log_bodies(rec: rr.RecordingStream, run: Run, indexes: list,
             axis = spin_axis_index(run, name)
             rec.log(path, _cylinder(name, kind, axis, cylinders[kind]), static=True)
             if kind == "rim":
-                axes[name.split("_", 1)[1]] = R[:, :, axis]
+                axes[names.wheel_of_body(name)] = R[:, :, axis]
                 pos = rim_display_positions(run, name, exaggeration)
                 rec.log(f"{path}/spoke", _spoke(axis, cylinders["rim"]), static=True)
         else:
@@ -279,7 +289,7 @@ def exaggerated_centreline(points: np.ndarray, exaggeration: float) -> np.ndarra
 
 
 def log_axles(rec: rr.RecordingStream, run: Run, indexes: list, exaggeration: float) -> None:
-    for axle in ("leading", "trailing"):
+    for axle in run.axles:
         key = f"axle.{axle}.centreline"
         if key not in run.data:
             continue
@@ -296,7 +306,7 @@ def contact_frame_vectors(run: Run, wheel: str, axle_axis: np.ndarray | None,
                           track=None) -> tuple[np.ndarray, np.ndarray]:
     """Global e_x, e_y (N, K, 3) of each contact slot's frame (module docstring)."""
     n = run[f"contact.{wheel}.normal"]
-    centre_key = f"body.rim_{wheel}.position"
+    centre_key = _wheel_centre_key(run, wheel)
     if track is not None and centre_key in run.data:
         psi = np.array([track.project(float(x), float(y))[2]
                         for x, y in run[centre_key][:, :2].tolist()])
