@@ -59,7 +59,7 @@ def main() -> None:
     irr_cpu, irr_wall = _timed(lambda: _irregularity_loop(irr.coefficients, irr.s0, irr.ds, n_irr),
                                n_irr)
 
-    wheels = ("leading_left", "leading_right", "trailing_left", "trailing_right")
+    wheels = ("bogie1.axle1.left", "bogie1.axle1.right", "bogie1.axle2.left", "bogie1.axle2.right")
     det = sf.FlangeClimbDetector(wheels)
     n_det = 50_000
     yq = np.random.default_rng(1).uniform(0.0, 1.5, (n_det, 4))

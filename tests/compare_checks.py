@@ -85,7 +85,7 @@ def check_budget(row: dict) -> None:
     mode1 = row["detailed_linear"]["mode1"]
     budget = row["damping_budget_mode1"]
     assert budget == mode1["damping_budget"]
-    inner = inner_contact(row["reduction"]["inner_side"])
+    inner = inner_contact(row["reduction"])
     # falling friction: the inner leading contact feeds the mode in both models
     assert budget[inner] < 0 and row["minimal"]["creep_damping"] < 0
     twins = [m for m in row["reduction"]["spectrum"]

@@ -91,8 +91,8 @@ def run_aoa_bands(scenario, data):
     p, track = scenario.model, scenario.track()
     sel = steady_window(scenario, data)
     outer = track.outer_side
-    flange = (data[f"contact.leading_{outer}.normal_force"][sel, 1]
-              * data[f"contact.leading_{outer}.normal"][sel, 1, 1])
+    flange = (data[f"contact.bogie1.axle1.{outer}.normal_force"][sel, 1]
+              * data[f"contact.bogie1.axle1.{outer}.normal"][sel, 1, 1])
     a = 0.5 * p.wheelbase
     s_centre = float(np.mean(data["track_s"][sel])) - track.curve_entry
     sign = 1.0 if track.direction == "left" else -1.0

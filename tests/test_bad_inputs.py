@@ -227,7 +227,7 @@ def test_log_of_a_detailed_run(tmp_path, capsys):
     rrd = tmp_path / "d.rrd"
     assert main(["log", str(run), "--rrd", str(rrd), "--exaggeration", "10"]) == 0
     rec = read_rrd(rrd)
-    assert "/plots/vRc/measured" in rec and "/plots/aoa/leading" in rec
+    assert "/plots/vRc/measured" in rec and "/plots/aoa/bogie1.axle1" in rec
     assert main(["log", str(run), "--rrd", str(rrd), "--exaggeration", "-1"]) == 2
     assert "--exaggeration" in capsys.readouterr().err
 

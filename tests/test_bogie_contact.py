@@ -41,7 +41,7 @@ def bogie():
 
 
 def test_table_resolves_the_tread_gap(curve, bogie):
-    contact = cf.WheelContact("leading_left", "left", curve, bogie, ContactSettings())
+    contact = cf.WheelContact("bogie1.axle1.left", "left", curve, bogie, ContactSettings())
     table = contact.wheel.tables[0.0]
     rng = np.random.default_rng(3)
     out = np.empty_like(table.values[0, 0, 0])
@@ -71,7 +71,7 @@ def test_bogie_contact_equals_the_direct_3d_contact_in_the_curve(curve, bogie, s
     its tread, the bogie's contact points, normals and Hertz normal forces equal those of
     WheelOnRail.evaluate_direct with the rail's curvature (the contact search with the
     bent rail, checked against a 3-D brute force in tests/test_contact_geometry.py)."""
-    contact = cf.WheelContact(f"leading_{side}", side, curve, bogie, ContactSettings())
+    contact = cf.WheelContact(f"bogie1.axle1.{side}", side, curve, bogie, ContactSettings())
     wheel = contact.wheel
     kappa = curve.curvature(15.0)
     y0, _ = wheel.nominal_centre
@@ -154,7 +154,7 @@ def test_bogie_contact_equals_the_direct_3d_contact_in_the_curve(curve, bogie, s
 
 
 def test_force_on_a_wheel_at_rest_is_the_hertz_load_along_the_normal(curve, bogie):
-    contact = cf.WheelContact("leading_left", "left", curve, bogie, ContactSettings())
+    contact = cf.WheelContact("bogie1.axle1.left", "left", curve, bogie, ContactSettings())
     wheel = contact.wheel
     y_c, r0 = wheel.nominal_centre
     # centred left wheel 50 um into the rail on the straight: only the tread is in contact
@@ -186,8 +186,8 @@ def test_one_gauge_point_and_one_table_cache(curve, bogie):
     """The bogie places its rails with the contact library's gauge point and shares its
     tables (and their disk cache): left and right wheels use one straight-track table."""
     from trambogie.contact.wheel import gauge_point
-    left = cf.WheelContact("leading_left", "left", curve, bogie, ContactSettings())
-    right = cf.WheelContact("leading_right", "right", curve, bogie, ContactSettings())
+    left = cf.WheelContact("bogie1.axle1.left", "left", curve, bogie, ContactSettings())
+    right = cf.WheelContact("bogie1.axle1.right", "right", curve, bogie, ContactSettings())
     wheel, rail = cf.default_profiles()
     assert left.rail_origin == pytest.approx(0.5 * curve.gauge - gauge_point(rail, cf.GAUGE_DEPTH),
                                              abs=0)

@@ -40,7 +40,7 @@ def test_inner_contact_feeds_energy_like_the_minimal_models_falling_slope(curve_
     # trambogie reduce; the rest is its dependence on the rim's other motions).
     model, modes = curve_modes
     ref = minimal_reference(load_minimal())["axle"]["creep_damping"]
-    inner = f"contact_leading_{model.track.inner_side}"
+    inner = f"contact_bogie1.axle1.{model.track.inner_side}"
     for key in ("axle", "rim"):
         assert modes[key].budget[inner] < 0, (key, modes[key].budget[inner])
         d = modes[key].point_damping(inner)

@@ -38,9 +38,9 @@ def test_outer_leading_wheel_in_flange_contact(curve_run):
     _, _, _, samples = curve_run
     last = samples[-20:]
     for smp in last:
-        assert smp["contact.leading_right.active"][1]           # outer leading: flange
-        assert smp["contact.leading_right.normal_force"][1] > 5e3
-        assert not smp["contact.leading_left.active"][2]        # inner: no guard-lip contact
+        assert smp["contact.bogie1.axle1.right.active"][1]           # outer leading: flange
+        assert smp["contact.bogie1.axle1.right.normal_force"][1] > 5e3
+        assert not smp["contact.bogie1.axle1.left.active"][2]        # inner: no guard-lip contact
 
 
 def test_angle_of_attack_within_the_rigid_bogie_band(curve_run):
@@ -53,12 +53,13 @@ def test_angle_of_attack_within_the_rigid_bogie_band(curve_run):
     sigma = flangeway_clearance(p, model.track.gauge)
     a = 0.5 * p.wheelbase
     for smp in samples[-20:]:
-        flange = smp["contact.leading_right.normal_force"][1] * smp["contact.leading_right.normal"][1, 1]
+        outer = "contact.bogie1.axle1.right"
+        flange = smp[f"{outer}.normal_force"][1] * smp[f"{outer}.normal"][1, 1]
         allowance = flexibility_allowance(p, flange)
         s_centre = smp["track_s"] - model.track.curve_entry
         lead, trail = aoa_bands(a, RADIUS, s_centre + a, s_centre - a, sigma, allowance)
-        assert lead[0] <= smp["aoa.leading"] <= lead[1], (smp["t"], smp["aoa.leading"], lead)
-        assert trail[0] <= smp["aoa.trailing"] <= trail[1], (smp["t"], smp["aoa.trailing"], trail)
+        assert lead[0] <= smp["aoa.bogie1.axle1"] <= lead[1], (smp["t"], smp["aoa.bogie1.axle1"], lead)
+        assert trail[0] <= smp["aoa.bogie1.axle2"] <= trail[1], (smp["t"], smp["aoa.bogie1.axle2"], trail)
 
 
 def test_creep_forces_within_friction_bound(curve_run):

@@ -61,8 +61,8 @@ def test_angles_of_attack_in_the_kinematic_band_and_equal(runs):
     for method, (sc, _, data) in runs.items():
         sel = steady_window(sc, data)
         lead, trail = run_aoa_bands(sc, data)
-        aoa[method] = (float(np.mean(data["aoa.leading"][sel])),
-                       float(np.mean(data["aoa.trailing"][sel])))
+        aoa[method] = (float(np.mean(data["aoa.bogie1.axle1"][sel])),
+                       float(np.mean(data["aoa.bogie1.axle2"][sel])))
         assert lead[0] <= aoa[method][0] <= lead[1], (method, aoa[method], lead)
         assert trail[0] <= aoa[method][1] <= trail[1], (method, aoa[method], trail)
     assert aoa["fastsim"] == pytest.approx(aoa["polach"], abs=1e-4)
@@ -74,11 +74,11 @@ def test_inner_leading_wheel_slides_at_mu_of_its_slip_velocity(runs):
         sel = steady_window(sc, data)
         track = sc.track()
         inner = track.inner_side
-        assert data[f"contact.leading_{inner}.active"][sel][:, 0].all()  # on its tread
-        creep = data[f"contact.leading_{inner}.creepage"][sel, 0]          # ξ, η, φ
-        force = data[f"contact.leading_{inner}.creep_force"][sel, 0]       # Fx, Fy, Mz
-        normal = data[f"contact.leading_{inner}.normal_force"][sel, 0]
-        rim = data[f"body.rim_leading_{inner}.position"][sel]
+        assert data[f"contact.bogie1.axle1.{inner}.active"][sel][:, 0].all()  # on its tread
+        creep = data[f"contact.bogie1.axle1.{inner}.creepage"][sel, 0]          # ξ, η, φ
+        force = data[f"contact.bogie1.axle1.{inner}.creep_force"][sel, 0]       # Fx, Fy, Mz
+        normal = data[f"contact.bogie1.axle1.{inner}.normal_force"][sel, 0]
+        rim = data[f"body.bogie1.axle1.{inner}.rim.position"][sel]
         lateral = np.array([track.project(float(x), float(y))[1] for x, y, _ in rim])
         sign = 1.0 if track.direction == "left" else -1.0
         speed = sc.settings.speed * (1.0 - sign * lateral / track.radius)  # on its radius

@@ -75,8 +75,8 @@ def _check_kept(summary, data, status, stop_time, output_period):
     # stopped at once: the last saved sample is the last one due before the stop
     assert t[-1] <= stop_time + 1e-9
     assert stop_time - t[-1] < output_period + 1e-9
-    for key in ("yRc_dot", "aoa.leading", "contact.leading_left.normal_force",
-                "body.rim_leading_right.position"):
+    for key in ("yRc_dot", "aoa.bogie1.axle1", "contact.bogie1.axle1.left.normal_force",
+                "body.bogie1.axle1.right.rim.position"):
         assert data[key].shape[0] == t.size
         assert np.all(np.isfinite(data[key])), key
 
@@ -140,7 +140,7 @@ def test_non_finite_state_stops_the_run_and_names_the_coordinate(tmp_path, monke
             model = poison.model
             sd = model.mbs.systemData
             v = sd.GetODE2Coordinates_t()
-            index = model.mbs.GetNodeODE2Index(model.h.wheels["leading_left"].rim_node) + 1
+            index = model.mbs.GetNodeODE2Index(model.h.wheels["bogie1.axle1.left"].rim_node) + 1
             v[index] = np.nan
             sd.SetODE2Coordinates_t(v)
 
@@ -156,7 +156,7 @@ def test_non_finite_state_stops_the_run_and_names_the_coordinate(tmp_path, monke
     assert outcome.status == "non_finite", outcome.message
     message = outcome.message
     assert message.startswith(f"non-finite state after t = {seen[-1]:.6f} s: ")
-    assert "rim_leading_left" in message and "= nan" in message
+    assert "bogie1.axle1.left.rim" in message and "= nan" in message
     summary, data = _saved(out_dir)
     assert summary["message"] == message
     stop_time = float(TIME.search(message).group(1))
@@ -165,7 +165,7 @@ def test_non_finite_state_stops_the_run_and_names_the_coordinate(tmp_path, monke
     assert data["t"].size == inject_at
     # the per-step guard (the net for a NaN that the solver would not notice) names it too
     with pytest.raises(model_module.NonFinite, match=r"^non_finite: non-finite state at t = "
-                       r"0\.004500 s: \w+ coordinate rim_leading_left y = nan"):
+                       r"0\.004500 s: \w+ coordinate bogie1.axle1.left.rim y = nan"):
         poison.model._guards()
 
 

@@ -50,10 +50,10 @@ def test_straight_running_stays_centred_and_symmetric(straight_run):
                 continue
             # bodies on the centre line stay there: round-off only (1e-9 m)
             assert abs(smp[f"body.{body}.position"][1]) < 1e-9
-        for axle in ("leading", "trailing"):
+        for axle in model.axle_names:
             assert abs(smp[f"aoa.{axle}"]) < 1e-9
-            left = smp[f"body.rim_{axle}_left.position"]
-            right = smp[f"body.rim_{axle}_right.position"]
+            left = smp[f"body.{axle}.left.rim.position"]
+            right = smp[f"body.{axle}.right.rim.position"]
             assert left[1] == pytest.approx(-right[1], abs=1e-9)
             assert left[2] == pytest.approx(right[2], abs=1e-9)
             nl = smp[f"contact.{axle}_left.normal_force"]
@@ -127,9 +127,9 @@ def test_portal_axlebridge_carries_the_weight_symmetrically():
     loads = model.static_equilibrium()
     weight = p.supported_mass * GRAVITY
     assert sum(loads.values()) == pytest.approx(weight, rel=1e-6)
-    assert loads["leading_left"] == pytest.approx(loads["leading_right"], rel=1e-6)
+    assert loads["bogie1.axle1.left"] == pytest.approx(loads["bogie1.axle1.right"], rel=1e-6)
     smp = model.sample()
-    line = smp["axle.leading.centreline"]
+    line = smp["axle.bogie1.axle1.centreline"]
     # right hub, leg down, crossbeam, leg up, left hub (no stub axles: leg_inset 0) with the
     # reference preset's mesh: 4 + 12 + 4 elements (axlebridge.LEG_ELEMENTS, the uniform
     # portal crossbeam) -> 21 points

@@ -129,7 +129,7 @@ def _flange_peak(run: dict) -> float:
     t = run["data"]["t"]
     entry = sc.settings.curve_entry_time
     window = (t >= entry) & (t <= entry + IMPACT_WINDOW)
-    flange = run["data"][f"contact.leading_{sc.track().outer_side}.normal_force"][:, 1]
+    flange = run["data"][f"contact.bogie1.axle1.{sc.track().outer_side}.normal_force"][:, 1]
     return float(np.max(flange[window]))
 
 

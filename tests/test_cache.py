@@ -47,7 +47,7 @@ def _bogie_table():
     from trambogie.bogie.params import ContactSettings, load_bogie
     wheel_module._TABLE_CACHE.clear()  # the in-memory cache would hide the disk's
     track = Track(straight_length=5.0, radius=25.0, curve_length=10.0)
-    contact = contact_force.WheelContact("leading_left", "left", track, load_bogie(),
+    contact = contact_force.WheelContact("bogie1.axle1.left", "left", track, load_bogie(),
                                          ContactSettings())
     return contact.wheel.tables[0.0]
 

@@ -21,6 +21,7 @@ from trambogie.minimal.params import load_minimal
 from trambogie.params import MODELS_DIR, ParameterError
 from trambogie.scenario import compare as cmp
 
+AXLES = ["bogie1.axle1", "bogie1.axle2"]  # the generic bogie's axles (trambogie.bogie.names)
 REDUCED_GENERIC = MODELS_DIR / "minimal_reduced_generic.toml"
 
 
@@ -74,31 +75,31 @@ def test_minimal_duration_covers_a_growing_mode_up_to_its_cycle():
 
 # ---- disagreement reasoning -----------------------------------------------------------
 
-BUDGET = {"contact_leading_left": -4000.0, "layer_leading_right": 5000.0,
-          "primary_leading_+1": 500.0, "contact_trailing_right": -300.0, "total": 1200.0}
+BUDGET = {"contact_bogie1.axle1.left": -4000.0, "layer_bogie1.axle1.right": 5000.0,
+          "primary_bogie1.axle1_+1": 500.0, "contact_bogie1.axle2.right": -300.0, "total": 1200.0}
 
 
 def test_the_element_whose_removal_flips_the_sign_is_named():
     # decays (+1200 N s/m); towards "grows": only the 5000 N s/m layer flips it alone
-    flip = cmp.sign_flipping_elements(BUDGET, to_unstable=True, inner="contact_leading_left")
+    flip = cmp.sign_flipping_elements(BUDGET, to_unstable=True, inner="contact_bogie1.axle1.left")
     assert flip["flips"]
-    assert [e["element"] for e in flip["single"]] == ["layer_leading_right"]
-    assert flip["named"] == ["layer_leading_right"]
+    assert [e["element"] for e in flip["single"]] == ["layer_bogie1.axle1.right"]
+    assert flip["named"] == ["layer_bogie1.axle1.right"]
     assert flip["total_without_named"] == pytest.approx(-3800.0)
 
 
 def test_the_inner_contact_is_named_only_when_nothing_else_flips():
     # towards "decays" from -1000: removing the inner contact (-4000) or the trailing one
     # (-1500) flips it; the minimal model carries the inner contact itself, so the other
-    budget = {"contact_leading_left": -4000.0, "contact_trailing_right": -1500.0,
-              "layer_leading_right": 4500.0, "total": -1000.0}
-    flip = cmp.sign_flipping_elements(budget, to_unstable=False, inner="contact_leading_left")
-    assert [e["element"] for e in flip["single"]] == ["contact_leading_left",
-                                                      "contact_trailing_right"]
-    assert flip["named"] == ["contact_trailing_right"]
-    only_inner = {"contact_leading_left": -4000.0, "layer_leading_right": 3000.0, "total": -1000.0}
-    assert cmp.sign_flipping_elements(only_inner, False, "contact_leading_left")["named"] == [
-        "contact_leading_left"]
+    budget = {"contact_bogie1.axle1.left": -4000.0, "contact_bogie1.axle2.right": -1500.0,
+              "layer_bogie1.axle1.right": 4500.0, "total": -1000.0}
+    flip = cmp.sign_flipping_elements(budget, to_unstable=False, inner="contact_bogie1.axle1.left")
+    assert [e["element"] for e in flip["single"]] == ["contact_bogie1.axle1.left",
+                                                      "contact_bogie1.axle2.right"]
+    assert flip["named"] == ["contact_bogie1.axle2.right"]
+    only_inner = {"contact_bogie1.axle1.left": -4000.0, "layer_bogie1.axle1.right": 3000.0, "total": -1000.0}
+    assert cmp.sign_flipping_elements(only_inner, False, "contact_bogie1.axle1.left")["named"] == [
+        "contact_bogie1.axle1.left"]
 
 
 def test_without_a_single_flipping_element_the_smallest_set_of_the_largest_is_named():
@@ -120,7 +121,7 @@ def test_damping_swaps_are_eq19_with_one_part_exchanged():
     mode = {"mass": 500.0, "damping_budget": BUDGET}
     minimal = {"mass": 400.0, "structure_damping": 6000.0, "creep_damping": -3000.0,
                "growth_rate_per_s": -3.75}
-    s = cmp.damping_swaps(mode, minimal, "contact_leading_left")
+    s = cmp.damping_swaps(mode, minimal, "contact_bogie1.axle1.left")
     assert s["detailed"] == pytest.approx(-1200.0 / 1000.0)
     assert s["with_minimal_creep"] == pytest.approx(-(5200.0 - 3000.0) / 1000.0)
     assert s["with_minimal_structure"] == pytest.approx(-(-4000.0 + 6000.0) / 1000.0)
@@ -145,7 +146,7 @@ def test_combined_growth_rate_is_the_reductions_combination_rule():
 
 def _reduction(spectrum, window=(45.5, 47.3)):
     axle = {**spectrum[0]}
-    return {"inner_side": "left", "contact_modes": {"axle": axle},
+    return {"inner_side": "left", "axle_names": AXLES, "contact_modes": {"axle": axle},
             "mode1_group": {"window_hz": list(window)}, "spectrum": spectrum,
             "operating_point": {"time_s": 0.5}}
 
@@ -158,8 +159,8 @@ def _minimal(unstable: bool, sigma: float):
 
 
 PAIR = [{"frequency_hz": 46.04, "growth_rate_per_s": 0.90, "mass": 950.0, "eta": 0.92,
-         "damping_budget": {"contact_leading_left": -4621.0, "contact_trailing_right": -6749.0,
-                            "layer_trailing_left": 2924.0, "rest": 6732.0, "total": -1714.0}},
+         "damping_budget": {"contact_bogie1.axle1.left": -4621.0, "contact_bogie1.axle2.right": -6749.0,
+                            "layer_bogie1.axle2.left": 2924.0, "rest": 6732.0, "total": -1714.0}},
         {"frequency_hz": 46.27, "growth_rate_per_s": -1.36, "mass": 592.0, "eta": 0.92}]
 
 
@@ -174,12 +175,12 @@ def test_reason_of_a_growing_member_of_a_pair_names_the_pair_and_the_feeding_ele
     kinds = [f["kind"] for f in reason["findings"]]
     assert "near-degenerate pair" in kinds and "elements" in kinds
     assert reason["deciding_mode"]["frequency_hz"] == 46.04
-    assert reason["element"] == ["contact_trailing_right"]
+    assert reason["element"] == ["contact_bogie1.axle2.right"]
     assert reason["sign_flip"]["total_without_named"] == pytest.approx(-1714.0 + 6749.0)
     pair = next(f for f in reason["findings"] if f["kind"] == "near-degenerate pair")
     expected = (0.90 / 950 - 1.36 / 592) / (1 / 950 + 1 / 592)
     assert pair["combined_growth_rate_per_s"] == pytest.approx(expected)
-    assert "contact_trailing_right" in reason["text"]
+    assert "contact_bogie1.axle2.right" in reason["text"]
 
 
 def test_reason_when_the_run_self_excites_with_no_growing_linear_mode():
@@ -192,15 +193,15 @@ def test_reason_when_the_run_self_excites_with_no_growing_linear_mode():
 
 def test_reason_when_the_minimal_model_grows_and_the_detailed_mode_decays():
     mode = {"frequency_hz": 47.0, "growth_rate_per_s": -1.9, "mass": 1059.0, "eta": 0.92,
-            "damping_budget": {"contact_leading_left": -4665.0, "layer_leading_right": 1917.0,
-                               "primary_trailing_+1": 2042.0, "layer_trailing_left": 2023.0,
+            "damping_budget": {"contact_bogie1.axle1.left": -4665.0, "layer_bogie1.axle1.right": 1917.0,
+                               "primary_bogie1.axle2_+1": 2042.0, "layer_bogie1.axle2.left": 2023.0,
                                "rest": 2710.0, "total": 4027.0}}
     red = _reduction([mode])
     det = {"self_excited": False, "vibration_frequency_hz": 47.0, "growth_rate_per_s": -1.83}
     reason = cmp.disagreement_reason(red, det, _minimal(True, 0.3))
     # no element alone exceeds the total: the two largest positive ones are named
     assert reason["sign_flip"]["single"] == []
-    assert reason["element"] == ["rest", "primary_trailing_+1"]
+    assert reason["element"] == ["rest", "primary_bogie1.axle2_+1"]
     assert reason["sign_flip"]["total_without_named"] < 0
 
 
@@ -278,14 +279,14 @@ def _saved_row(tmp_path):
     vm = 0.01 * np.exp(-5.3 * tm) * np.cos(2 * np.pi * 47.7 * tm)
     np.savez(mini / "timeseries.npz", t=tm, vR=vm)
     (mini / "summary.json").write_text(json.dumps({"steady_state": {"Vc": -0.168}}))
-    budget = {"contact_leading_left": -4665.0, "layer_leading_right": 1917.0,
-              "primary_trailing_+1": 2042.0, "secondary": 1469.0, "total": 763.0}
+    budget = {"contact_bogie1.axle1.left": -4665.0, "layer_bogie1.axle1.right": 1917.0,
+              "primary_bogie1.axle2_+1": 2042.0, "secondary": 1469.0, "total": 763.0}
     row = {"name": "synthetic", "status": "complete", "minimal_unstable": False,
            "detailed_self_excited": False, "agree": True, "minimal_frequency_hz": 47.7,
            "verdicts": {"minimal": "stable", "detailed": "decays"},
            "detailed_frequency_hz": 47.0, "predicted_growth_rate": -5.3,
            "detailed_growth_rate": -1.5, "predicted_amplitude": None, "detailed_amplitude": 1e-4,
-           "damping_budget_mode1": budget, "reduction": {"inner_side": "left"},
+           "damping_budget_mode1": budget, "reduction": {"inner_side": "left", "axle_names": AXLES},
            "detailed_linear": {"mode1": {"frequency_hz": 47.0, "growth_rate_per_s": -1.9,
                                          "mass": 1059.0}},
            "detailed": {"results_dir": str(det), "curve_entry_time_s": t_e, "transient_s": 0.3},
@@ -334,8 +335,8 @@ def test_report_has_a_row_per_variant_and_the_budget_table(tmp_path):
                          "trambogie compare x", figures=["overlay.png"])
     assert "| synthetic | stable | decays | yes |" in text
     assert "| later | *pending* |" in text
-    assert "| contact_leading_left (inner) | -4665 |" in text
-    assert "| layer_leading_right (outer) | +1917 |" in text
+    assert "| contact_bogie1.axle1.left (inner) | -4665 |" in text
+    assert "| layer_bogie1.axle1.right (outer) | +1917 |" in text
     assert "![overlay.png](overlay.png)" in text
 
 
@@ -395,6 +396,7 @@ def test_json_of_a_fully_resumed_comparison_without_runs(tmp_path, capsys, monke
     mode1 = {"frequency_hz": 47.04, "growth_rate_per_s": -1.90, "mass": 1059.0, "eta": 0.92,
              "damping_budget": row["damping_budget_mode1"]}
     reduction = {"parameter_file": str(REDUCED_GENERIC), "parameters": {}, "inner_side": "left",
+                 "axle_names": AXLES,
                  "contact_modes": {"axle": mode1}, "spectrum": [mode1],
                  "mode1_group": {"window_hz": [45.0, 48.0]}, "operating_point": {"time_s": 0.5},
                  "modes": {"identified": [{"frequency_hz": 47.74}, {"frequency_hz": 122.05}]}}

@@ -101,7 +101,7 @@ def test_the_two_variants_decide_differently_and_both_models_agree(compared):
     assert base["minimal_unstable"] is False and base["agree"] is True
     budget = steep["damping_budget_mode1"]
     feeding = min((v, k) for k, v in budget.items() if k not in ("total",))
-    assert feeding[1] == "contact_leading_left", feeding
+    assert feeding[1] == "contact_bogie1.axle1.left", feeding
 
 
 def test_report_and_figures_are_written(compared):
@@ -109,7 +109,7 @@ def test_report_and_figures_are_written(compared):
     text = (out / "report.md").read_text()
     for row in result["variants"]:
         assert f"| {row['name']} |" in text
-    assert "## Damping budget of mode 1" in text and "contact_trailing_right (outer)" in text
+    assert "## Damping budget of mode 1" in text and "contact_bogie1.axle2.right (outer)" in text
     for name in ("overlay.png", "comparison.png", "budget.png"):
         assert (out / name).stat().st_size > 10_000
 

@@ -61,7 +61,7 @@ def test_outer_leading_wheel_in_flange_contact_in_the_curve(run):
     outer = sc.track().outer_side
     assert summary["flange_contact_outer_leading"] is True
     t = data["t"]
-    flange = data[f"contact.leading_{outer}.active"][:, 1]
+    flange = data[f"contact.bogie1.axle1.{outer}.active"][:, 1]
     # on the straight before the entry the centred wheelset runs on its treads
     before = t < sc.settings.curve_entry_time
     assert not flange[before].any()
@@ -80,7 +80,7 @@ def test_angles_of_attack_in_the_rigid_bogie_band(run):
     lead, trail = run_aoa_bands(sc, data)
     aoa = summary["angle_of_attack_leading"]
     assert lead[0] <= aoa <= lead[1], (aoa, lead)
-    aoa_trailing = float(np.mean(data["aoa.trailing"][steady_window(sc, data)]))
+    aoa_trailing = float(np.mean(data["aoa.bogie1.axle2"][steady_window(sc, data)]))
     assert trail[0] <= aoa_trailing <= trail[1], (aoa_trailing, trail)
 
 

@@ -88,12 +88,14 @@ def test_bilinear_friction_limit_at_its_closed_form_ends():
 def test_run_notes_use_the_runs_words():
     import numpy as np
 
+    from trambogie.bogie.names import default_axle_names, resolve_roles
     from trambogie.scenario.metrics import AnalysisSettings, run_metrics
 
     t = np.arange(0.0, 3.0, 5e-4)
     data = {"t": t, "yRc_dot": np.where(t < 1.0, 0.0, 1e-2 * np.exp(-(t - 1.0) / 0.01))
             + 0.17}
-    notes = run_metrics(data, "left", "right", AnalysisSettings(0.5, 0.3, 0.5)).get(
+    roles = resolve_roles(default_axle_names((2,)), "left")
+    notes = run_metrics(data, roles, AnalysisSettings(0.5, 0.3, 0.5)).get(
         "metric_notes")
     assert notes
     for note in notes:

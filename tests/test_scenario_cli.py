@@ -103,6 +103,6 @@ def test_modes_budget_json_labels_agree_with_the_contact_modes(capsys):
     for label, key in ((LABEL_WHEELSET, "axle"), (LABEL_RIM, "rim")):
         assert contact[key]["frequency_hz"] == pytest.approx(labelled[label]["frequency_hz"],
                                                              rel=1e-9)
-        assert contact[key]["damping_budget"]["contact_leading_left"] < 0  # inner wheel
+        assert contact[key]["damping_budget"]["contact_bogie1.axle1.left"] < 0  # inner wheel
     assert out["minimal_contact_modes"]["axle"]["frequency_hz"] == pytest.approx(48.35, abs=0.01)
     assert out["minimal_contact_modes"]["rim"]["frequency_hz"] == pytest.approx(118.27, abs=0.01)

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from trambogie.bogie.names import default_axle_names, resolve_roles
 from trambogie.scenario.metrics import (
     AnalysisSettings,
     oscillation_metrics,
@@ -156,6 +157,10 @@ def test_rest_below_floor_is_not_self_excited():
     assert m["vibration_frequency_hz"] is None
 
 
+AXLES = default_axle_names((2,))
+LEFT_CURVE = resolve_roles(AXLES, "left")
+
+
 def _steady_data(t: np.ndarray) -> dict[str, np.ndarray]:
     n = t.size
     flange = np.zeros((n, 3), bool)
@@ -165,11 +170,11 @@ def _steady_data(t: np.ndarray) -> dict[str, np.ndarray]:
     normal_inner[:, 0] = 35e3 + 2e3 * np.sin(2 * np.pi * F * t)  # mean 35 kN (whole cycles)
     return {
         "t": t,
-        "aoa.leading": np.where(t > T_ENTRY, -0.04 + 1e-3 * np.sin(2 * np.pi * F * t), 0.0),
-        "contact.leading_right.active": flange,
-        "contact.leading_left.normal_force": normal_inner,
-        "contact.leading_right.normal_force": np.zeros((n, 3)),
-        "contact.leading_left.active": flange[:, [0, 0, 0]] & np.array([True, False, False]),
+        "aoa.bogie1.axle1": np.where(t > T_ENTRY, -0.04 + 1e-3 * np.sin(2 * np.pi * F * t), 0.0),
+        "contact.bogie1.axle1.right.active": flange,
+        "contact.bogie1.axle1.left.normal_force": normal_inner,
+        "contact.bogie1.axle1.right.normal_force": np.zeros((n, 3)),
+        "contact.bogie1.axle1.left.active": flange[:, [0, 0, 0]] & np.array([True, False, False]),
     }
 
 
@@ -177,13 +182,13 @@ def test_steady_state_means():
     # Last window [2.5, 3] s = 24 whole cycles at 48 Hz: ripples average out exactly up to
     # one sample (2 kHz sampling of the window end): 1e-5 rad and 1 N.
     t = _time(3.0)
-    m = steady_state_metrics(_steady_data(t), "left", "right", SETTINGS)
+    m = steady_state_metrics(_steady_data(t), LEFT_CURVE, SETTINGS)
     assert m["angle_of_attack_leading"] == pytest.approx(-0.04, abs=1e-5)
     assert m["flange_contact_outer_leading"] is True
     assert m["flange_contact_outer_leading_fraction"] == 1.0
     assert m["inner_leading_normal_force"] == pytest.approx(35e3, abs=5.0)
     # the other side (swap inner/outer) has no flange contact
-    swapped = steady_state_metrics(_steady_data(t), "right", "left", SETTINGS)
+    swapped = steady_state_metrics(_steady_data(t), resolve_roles(AXLES, "right"), SETTINGS)
     assert swapped["flange_contact_outer_leading"] is False
     assert swapped["inner_leading_normal_force"] == 0.0
 
@@ -191,7 +196,7 @@ def test_steady_state_means():
 def test_run_metrics_on_short_record_gives_none_and_notes():
     t = _time(1.2)  # ends before entry + transient + 2 windows
     data = {**_steady_data(t), "yRc_dot": _oscillation(t, np.full_like(t, 0.05))}
-    m = run_metrics(data, "left", "right", SETTINGS)
+    m = run_metrics(data, LEFT_CURVE, SETTINGS)
     assert m["vibration_frequency_hz"] is None
     assert m["angle_of_attack_leading"] is None
     assert len(m["metric_notes"]) == 2

@@ -12,18 +12,18 @@ import pytest
 from trambogie.scenario.results import ResultsWriter
 from trambogie.scenario.runner import ProgressBar
 
-WHEELS = ["leading_left", "leading_right", "trailing_left", "trailing_right"]
+WHEELS = ["bogie1.axle1.left", "bogie1.axle1.right", "bogie1.axle2.left", "bogie1.axle2.right"]
 
 
 def _sample(i: int) -> dict[str, np.ndarray]:
     """One instant with the shapes of docs/results-format.md (K = 3 slots, M = 5 nodes)."""
     t = 1e-3 * i
     out = {"t": t, "step": 10 * i, "track_s": 4.0 * t, "yRc_dot": math.sin(300 * t),
-           "aoa.leading": -0.04, "aoa.trailing": 0.01,
-           "body.frame.position": np.array([4.0 * t, 0.0, 0.6]),
-           "body.frame.rotation": np.eye(3),
-           "axle.leading.centreline": np.full((5, 3), t),
-           "axle.leading.bending": 1e-4 * t}
+           "aoa.bogie1.axle1": -0.04, "aoa.bogie1.axle2": 0.01,
+           "body.bogie1.frame.position": np.array([4.0 * t, 0.0, 0.6]),
+           "body.bogie1.frame.rotation": np.eye(3),
+           "axle.bogie1.axle1.centreline": np.full((5, 3), t),
+           "axle.bogie1.axle1.bending": 1e-4 * t}
     for k, wheel in enumerate(WHEELS):
         out[f"contact.{wheel}.active"] = np.array([True, k == 1, False])
         out[f"contact.{wheel}.normal_force"] = np.array([35e3 + i, 0.0, 0.0])
@@ -32,24 +32,24 @@ def _sample(i: int) -> dict[str, np.ndarray]:
 
 
 def test_round_trip_shapes_and_values(tmp_path):
-    w = ResultsWriter(tmp_path / "r", static={"body_names": ["frame"], "wheel_names": WHEELS},
+    w = ResultsWriter(tmp_path / "r", static={"body_names": ["bogie1.frame"], "wheel_names": WHEELS},
                       flush_interval=None)
     samples = [_sample(i) for i in range(7)]
     for s in samples:
         w.add(s)
     # the writer copies: changing the caller's arrays afterwards must not alter the record
-    samples[0]["body.frame.position"][0] = 99.0
+    samples[0]["body.bogie1.frame.position"][0] = 99.0
     w.finish({"status": "completed", "message": "", "value": np.float64(1.5),
               "bad": float("nan"), "flag": np.bool_(True)})
     data = np.load(w.timeseries_path)
     assert data["t"].shape == (7,)
     assert data["t"] == pytest.approx(1e-3 * np.arange(7))
-    assert data["body.frame.rotation"].shape == (7, 3, 3)
-    assert data["axle.leading.centreline"].shape == (7, 5, 3)
-    assert data["contact.leading_right.active"].dtype == bool
-    assert data["contact.leading_right.active"][:, 1].all()
-    assert data["contact.trailing_left.creepage"].shape == (7, 3, 3)
-    assert data["body.frame.position"][0, 0] == 0.0
+    assert data["body.bogie1.frame.rotation"].shape == (7, 3, 3)
+    assert data["axle.bogie1.axle1.centreline"].shape == (7, 5, 3)
+    assert data["contact.bogie1.axle1.right.active"].dtype == bool
+    assert data["contact.bogie1.axle1.right.active"][:, 1].all()
+    assert data["contact.bogie1.axle2.left.creepage"].shape == (7, 3, 3)
+    assert data["body.bogie1.frame.position"][0, 0] == 0.0
     assert list(data["wheel_names"]) == WHEELS
     summary = json.loads(w.summary_path.read_text())
     assert summary == {"status": "completed", "message": "", "value": 1.5, "bad": None,

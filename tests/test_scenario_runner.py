@@ -47,9 +47,13 @@ def test_stopped_run_keeps_partial_results(tmp_path, how, status):
     assert data["t"].size == 4
     h = sc.settings.output_period
     assert data["t"] == pytest.approx(h * np.arange(4), abs=1e-9)
-    assert list(data["wheel_names"]) == ["leading_left", "leading_right", "trailing_left",
-                                        "trailing_right"]
-    assert data["contact.leading_left.normal_force"].shape == (4, 3)
+    assert list(data["wheel_names"]) == ["bogie1.axle1.left", "bogie1.axle1.right",
+                                         "bogie1.axle2.left", "bogie1.axle2.right"]
+    assert list(data["axle_names"]) == ["bogie1.axle1", "bogie1.axle2"]
+    assert dict(data["roles"].tolist())["inner_leading_wheel"] == summary["roles"][
+        "inner_leading_wheel"] == f"bogie1.axle1.{summary['inner_side']}"
+    assert summary["body_names"] == [str(b) for b in data["body_names"]]
+    assert data["contact.bogie1.axle1.left.normal_force"].shape == (4, 3)
     assert data["track_s"] == pytest.approx(sc.initial_track_s + sc.settings.speed * data["t"])
     # too short for metrics: they are None, with the reason
     assert summary["vibration_frequency_hz"] is None and summary["metric_notes"]

@@ -108,7 +108,7 @@ def test_profile_files_identical_to_the_builtins_give_the_same_contact():
         assert sc.builtin_profiles == (not overrides)
         states.append(settled_in_curve(sc, 0.2).sample())
     builtin, files = states
-    for w in ("leading_left", "leading_right", "trailing_left", "trailing_right"):
+    for w in ("bogie1.axle1.left", "bogie1.axle1.right", "bogie1.axle2.left", "bogie1.axle2.right"):
         n0 = np.asarray(builtin[f"contact.{w}.normal_force"])
         n1 = np.asarray(files[f"contact.{w}.normal_force"])
         np.testing.assert_allclose(n1, n0, rtol=1e-6, atol=1e-6 * float(np.max(n0)))
@@ -117,7 +117,7 @@ def test_profile_files_identical_to_the_builtins_give_the_same_contact():
         np.testing.assert_allclose(files[f"contact.{w}.contact_angle"],
                                    builtin[f"contact.{w}.contact_angle"], atol=1e-7)
     # the outer leading wheel is in flange contact: the comparison covers the flange
-    assert np.nanmax(np.asarray(builtin["contact.leading_right.contact_angle"])) > 1.0
+    assert np.nanmax(np.asarray(builtin["contact.bogie1.axle1.right.contact_angle"])) > 1.0
 
 
 def test_profile_files_same_static_loads():
@@ -141,15 +141,15 @@ def test_provoked_flange_climb_stops_with_the_criterion(tmp_path):
     sc = load_scenario(GENERIC, ("mu0=0.8", "A=1.0"), duration=3.0)
     outcome = run_scenario(sc, tmp_path / "climb", flush_interval=None)
     assert outcome.status == "flange_climb", outcome.message
-    assert outcome.message.startswith("flange climb: wheel leading_right Y/Q above the Nadal limit")
+    assert outcome.message.startswith("flange climb: wheel bogie1.axle1.right Y/Q above the Nadal limit")
     assert "lifted" not in outcome.message
     a = outcome.summary["assessment"]
     nadal = (math.tan(math.radians(70)) - 0.8) / (1 + 0.8 * math.tan(math.radians(70)))
     # the flange angle of the built-in wheel is 70.1° (1.224 rad): its Nadal limit
-    assert a["wheels"]["leading_right"]["nadal_min"] == pytest.approx(nadal, abs=0.01)
+    assert a["wheels"]["bogie1.axle1.right"]["nadal_min"] == pytest.approx(nadal, abs=0.01)
     # the saved record holds the stretch the guard stopped on (post-processed alike)
     assert a["longest_stretch_above_nadal_m"] >= 2.0 - 1e-9
-    assert [e["wheel"] for e in a["flange_climb"]] == ["leading_right"]
+    assert [e["wheel"] for e in a["flange_climb"]] == ["bogie1.axle1.right"]
 
 
 @pytest.mark.slow
@@ -182,8 +182,8 @@ def test_balanced_cant_gives_zero_deficiency_and_symmetric_loads(tmp_path):
         wheels = out.summary["assessment"]["wheels"]
         loads[label] = {w: wheels[w]["Q_mean_last_window_N"] for w in wheels}
     for label, q in loads.items():
-        inner = q["leading_left"] + q["trailing_left"]
-        outer = q["leading_right"] + q["trailing_right"]
+        inner = q["bogie1.axle1.left"] + q["bogie1.axle2.left"]
+        outer = q["bogie1.axle1.right"] + q["bogie1.axle2.right"]
         loads[label] = (outer - inner) / (outer + inner)
     assert abs(loads["balanced"]) < 0.05
     assert loads["level"] > loads["balanced"]
@@ -212,7 +212,7 @@ def test_sinusoidal_alignment_excites_the_wheelset_at_v_over_lambda(tmp_path):
     assert out.status == "completed", out.message
     data = dict(np.load(tmp_path / "run" / "timeseries.npz"))
     t = data["t"]
-    fy = np.sum(data["contact.leading_left.force_track"][:, :, 1], axis=1)
+    fy = np.sum(data["contact.bogie1.axle1.left.force_track"][:, :, 1], axis=1)
     sel = (t > 1.0) & (t < 2.9)  # after the fade-in (1 m), before the curve entry at 3 s
     f = signals.dominant_frequency(t[sel], fy[sel], fmin=1.0, fmax=30.0)
     f = f[0] if isinstance(f, tuple) else f
@@ -238,9 +238,11 @@ def test_track_scenario_runs_with_every_figure(track_run):
     assert d["uncompensated_lateral_acceleration_m_s2"] == pytest.approx(
         GRAVITY * deficiency / e, rel=1e-9)
     assert s["scenario"]["track_geometry"]["irregularities"].startswith("generated: erri-low")
-    assert set(s["assessment"]["wheels"]) == {"leading_left", "leading_right", "trailing_left",
-                                              "trailing_right"}
-    assert s["assessment"]["axles"]["leading"]["guiding_force_max_abs_N"] > 0
+    assert set(s["assessment"]["wheels"]) == set(s["wheel_names"]) == {
+        "bogie1.axle1.left", "bogie1.axle1.right", "bogie1.axle2.left", "bogie1.axle2.right"}
+    leading = s["roles"]["leading_axle"]
+    assert leading == "bogie1.axle1"
+    assert s["assessment"]["axles"][leading]["guiding_force_max_abs_N"] > 0
     assert s["cycle_energy"]["period_s"] == pytest.approx(1 / s["vibration_frequency_hz"])
     assert s["polygon"]["predicted_order_eq24"] > 0
 
@@ -267,12 +269,12 @@ def _synthetic_results(path: Path, order: int, speed: float = 4.0, radius: float
     position[:, :, 0] = speed * t[:, None]
     centre = position[:, 0].copy()
     centre[:, 2] = radius
-    w = "leading_left"
+    w = "bogie1.axle1.left"
     data = {"t": t, "wheel_names": np.array([w]), f"wheel.{w}.spin_angle": theta,
             f"wheel.{w}.rolling_speed": np.full(n, speed), f"contact.{w}.normal_force": normal,
             f"contact.{w}.creepage": creep, f"contact.{w}.creep_force": force,
             f"contact.{w}.semi_axes": ab, f"contact.{w}.active": normal > 0,
-            f"contact.{w}.position": position, f"body.rim_{w}.position": centre}
+            f"contact.{w}.position": position, f"body.{w}.rim.position": centre}
     np.savez(path / "timeseries.npz", **data)
     summary = {"status": "completed", "vibration_frequency_hz": f, "curve_entry_time_s": 0.0,
                "inner_side": "left",
@@ -345,9 +347,9 @@ def test_cycle_energy_metric_recovers_a_linear_contact_damping():
     v = 0.01 + amp * np.sin(2 * math.pi * f * t)  # a steady slip part as well
     force = np.zeros((t.size, 3, 3))
     force[:, 0, 1] = 500.0 - kappa * (v - 0.01)
-    data = {"t": t, "yRc_dot": v, "contact.leading_left.creep_force": force}
+    data = {"t": t, "yRc_dot": v, "contact.bogie1.axle1.left.creep_force": force}
     a = AnalysisSettings(curve_entry_time=0.0, transient=0.1, steady_window=0.3)
-    e = cycle_energy_metrics(data, "left", f, True, a)
+    e = cycle_energy_metrics(data, "bogie1.axle1.left", f, True, a)
     omega = 2 * math.pi * f
     assert e["fed_into_vibration_J"] == pytest.approx(-math.pi * amp**2 * kappa / omega, rel=1e-3)
     assert e["contact_damping_N_s_m"] == pytest.approx(kappa, rel=1e-3)

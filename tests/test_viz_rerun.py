@@ -111,7 +111,8 @@ def minimal_rrd(minimal_run, tmp_path_factory) -> Path:
 
 KIN = dict(speed=4.0, curve_entry_time=0.4, radius=25.0, curve_length=20.0, t_end=1.2,
            output_period=1e-3, axle_offset=1.0, f_rim=48.0, rim_amp=2e-4, bend_amp=1e-4)
-WHEELS = ("leading_left", "leading_right", "trailing_left", "trailing_right")
+AXLES = ("bogie1.axle1", "bogie1.axle2")
+WHEELS = ("bogie1.axle1.left", "bogie1.axle1.right", "bogie1.axle2.left", "bogie1.axle2.right")
 
 
 def write_kinematic_run(out_dir: Path, t_end: float = KIN["t_end"]) -> Path:
@@ -125,9 +126,9 @@ def write_kinematic_run(out_dir: Path, t_end: float = KIN["t_end"]) -> Path:
     track = Track(straight_length=k["speed"] * k["curve_entry_time"] + k["axle_offset"],
                   radius=k["radius"], curve_length=k["curve_length"])
     writer = ResultsWriter(out_dir, static={
-        "body_names": ["carbody", "frame", "axle_leading", "axle_trailing"]
-        + [f"{p}_{w}" for w in WHEELS for p in ("hub", "rim")],
-        "wheel_names": list(WHEELS)}, flush_interval=None)
+        "body_names": ["carbody", "bogie1.frame", *AXLES]
+        + [f"{w}.{p}" for w in WHEELS for p in ("hub", "rim")],
+        "axle_names": list(AXLES), "wheel_names": list(WHEELS)}, flush_interval=None)
     n = int(round(t_end / k["output_period"])) + 1
     for i in range(n):
         t = i * k["output_period"]
@@ -153,16 +154,16 @@ def kinematic_sample(track: Track, t: float, i: int) -> dict:
     in_curve = t > k["curve_entry_time"]
     vib = k["rim_amp"] * math.sin(w * t) if in_curve else 0.0
     sample = {"t": t, "step": 10 * i, "track_s": s, "yRc_dot": w * k["rim_amp"] * math.cos(w * t)
-              * in_curve, "aoa.leading": -0.04 * in_curve, "aoa.trailing": 0.01 * in_curve}
+              * in_curve, "aoa.bogie1.axle1": -0.04 * in_curve, "aoa.bogie1.axle2": 0.01 * in_curve}
 
     def pose(s_at, lateral=0.0, z=0.0):
         origin, R = track.frame(s_at)
         return track.to_global(s_at, lateral, z), np.asarray(R)
 
-    for name, s_at, z in (("carbody", s, 1.6), ("frame", s + 0.0, 0.55)):
+    for name, s_at, z in (("carbody", s, 1.6), ("bogie1.frame", s + 0.0, 0.55)):
         p, R = pose(s_at, 0.0, z)
         sample[f"body.{name}.position"], sample[f"body.{name}.rotation"] = p, R
-    for axle, offset in (("leading", k["axle_offset"]), ("trailing", k["axle_offset"] - 1.8)):
+    for axle, offset in zip(AXLES, (k["axle_offset"], k["axle_offset"] - 1.8), strict=True):
         s_ax = s + offset
         pts = [pose(s_ax, y, 0.3)[0] for y in np.linspace(-0.75, 0.75, 9)]
         bend = k["bend_amp"] * math.sin(w * t)
@@ -172,12 +173,12 @@ def kinematic_sample(track: Track, t: float, i: int) -> dict:
         sample[f"axle.{axle}.centreline"] = pts
         sample[f"axle.{axle}.bending"] = bend
         for side, sign in (("left", 1.0), ("right", -1.0)):
-            wheel = f"{axle}_{side}"
+            wheel = f"{axle}.{side}"
             hub, R = pose(s_ax, sign * 0.75, 0.3)
-            sample[f"body.hub_{wheel}.position"], sample[f"body.hub_{wheel}.rotation"] = hub, R
-            rim = hub + (vib if wheel == "leading_left" else 0.0) * R[:, 1]
-            sample[f"body.rim_{wheel}.position"], sample[f"body.rim_{wheel}.rotation"] = rim, R
-            active = np.array([True, wheel == "leading_right" and in_curve, False])
+            sample[f"body.{wheel}.hub.position"], sample[f"body.{wheel}.hub.rotation"] = hub, R
+            rim = hub + (vib if wheel == "bogie1.axle1.left" else 0.0) * R[:, 1]
+            sample[f"body.{wheel}.rim.position"], sample[f"body.{wheel}.rim.rotation"] = rim, R
+            active = np.array([True, wheel == "bogie1.axle1.right" and in_curve, False])
             point = pose(s_ax, sign * track.gauge / 2)[0]
             sample[f"contact.{wheel}.active"] = active
             sample[f"contact.{wheel}.position"] = np.array([point, point + [0, 0, -0.01], point])
@@ -235,13 +236,14 @@ def test_real_run_recording_has_every_body_wheel_and_plot(real_run):
     with np.load(out / "timeseries.npz") as npz:
         bodies = [str(b) for b in npz["body_names"]]
         wheels = [str(w) for w in npz["wheel_names"]]
-    expected = {f"/world/bodies/{b}" for b in bodies if not b.startswith("axle")}
+    axles = [str(a) for a in np.load(out / "timeseries.npz")["axle_names"]]
+    expected = {f"/world/bodies/{b}" for b in bodies if b not in axles}
     expected |= {f"/world/contacts/{w}/{c}" for w in wheels
                  for c in ("points", "normal_force", "creep_force")}
     expected |= {f"/plots/creepage/{w}/tread" for w in wheels}
-    expected |= {"/world/axles/leading", "/world/track/rail_left/lines",
-                 "/world/track/curve_entry", "/plots/vRc/measured", "/plots/aoa/trailing",
-                 "/plots/bending/leading", "/characteristic/law", "/spectrum/psd", "/summary"}
+    expected |= {"/world/axles/bogie1.axle1", "/world/track/rail_left/lines",
+                 "/world/track/curve_entry", "/plots/vRc/measured", "/plots/aoa/bogie1.axle2",
+                 "/plots/bending/bogie1.axle1", "/characteristic/law", "/spectrum/psd", "/summary"}
     assert expected <= set(rec)
 
 
@@ -272,7 +274,7 @@ def test_real_run_blueprint_shows_logged_entities(tmp_path_factory, real_run):
 def test_real_run_wheels_drawn_with_the_models_radius(real_run):
     out, rec = real_run
     radius = tomllib.loads((out / "model.toml").read_text())["geometry"]["wheel_radius"]
-    drawn = rec["/world/bodies/rim_leading_left"]["static"]["Cylinders3D:radii"]
+    drawn = rec["/world/bodies/bogie1.axle1.left.rim"]["static"]["Cylinders3D:radii"]
     assert drawn[0] == pytest.approx(radius, rel=1e-7)  # float32
 
 
@@ -284,28 +286,28 @@ def test_real_run_values_equal_the_saved_results(real_run):
     np.testing.assert_allclose(t, saved["t"], atol=NS)
     np.testing.assert_array_equal(step, saved["step"])
     np.testing.assert_array_equal(v, saved["yRc_dot"])
-    _, _, aoa = scalars(rec, "/plots/aoa/leading")
-    np.testing.assert_array_equal(aoa, saved["aoa.leading"])
-    _, _, trans = temporal(rec, "/world/bodies/hub_leading_left", "Transform3D:translation")
+    _, _, aoa = scalars(rec, "/plots/aoa/bogie1.axle1")
+    np.testing.assert_array_equal(aoa, saved["aoa.bogie1.axle1"])
+    _, _, trans = temporal(rec, "/world/bodies/bogie1.axle1.left.hub", "Transform3D:translation")
     np.testing.assert_allclose(np.array([p[0] for p in trans]),
-                               saved["body.hub_leading_left.position"], atol=F32_ATOL_M)
-    _, _, pts = temporal(rec, "/world/contacts/leading_left/points", "Points3D:positions")
-    active = saved["contact.leading_left.active"]
+                               saved["body.bogie1.axle1.left.hub.position"], atol=F32_ATOL_M)
+    _, _, pts = temporal(rec, "/world/contacts/bogie1.axle1.left/points", "Points3D:positions")
+    active = saved["contact.bogie1.axle1.left.active"]
     assert [len(p) for p in pts] == list(active.sum(axis=1))
     flat = np.concatenate([np.array(p).reshape(-1, 3) for p in pts])
-    np.testing.assert_allclose(flat, saved["contact.leading_left.position"][active],
+    np.testing.assert_allclose(flat, saved["contact.bogie1.axle1.left.position"][active],
                                atol=F32_ATOL_M)
-    _, _, arrows = temporal(rec, "/world/contacts/leading_left/normal_force", "Arrows3D:vectors")
+    _, _, arrows = temporal(rec, "/world/contacts/bogie1.axle1.left/normal_force", "Arrows3D:vectors")
     length = np.concatenate([np.linalg.norm(np.array(a).reshape(-1, 3), axis=1) for a in arrows])
-    FN = saved["contact.leading_left.normal_force"][active]
+    FN = saved["contact.bogie1.axle1.left.normal_force"][active]
     np.testing.assert_allclose(length, scene.FORCE_SCALE * FN, rtol=1e-6, atol=1e-7)
 
 
 def test_real_run_beam_drawn_with_the_default_exaggeration(real_run):
     out, rec = real_run
     with np.load(out / "timeseries.npz") as npz:
-        line = npz["axle.leading.centreline"]
-    _, _, strips = temporal(rec, "/world/axles/leading", "LineStrips3D:strips")
+        line = npz["axle.bogie1.axle1.centreline"]
+    _, _, strips = temporal(rec, "/world/axles/bogie1.axle1", "LineStrips3D:strips")
     shown = np.array([s[0] for s in strips])  # (N, M, 3)
     u = np.linspace(0.0, 1.0, line.shape[1])[None, :, None]
     chord = line[:, :1] + u * (line[:, -1:] - line[:, :1])
@@ -462,24 +464,24 @@ def test_minimal_spectrum_peak_matches_the_runs_own_frequency(minimal_run):
 def test_detailed_recording_has_every_entity(detailed_recordings):
     rec = detailed_recordings[1.0]
     expected = {"/world/track/rail_left/lines", "/world/track/rail_right/sections",
-                "/world/track/curve_entry", "/world/axles/leading", "/world/axles/trailing",
-                "/plots/vRc/measured", "/plots/aoa/leading", "/plots/bending/trailing",
-                "/plots/creepage/leading_left/tread", "/plots/normal_force/leading_right/flange",
-                "/plots/creep_force/trailing_right/tread", "/characteristic/law",
+                "/world/track/curve_entry", "/world/axles/bogie1.axle1", "/world/axles/bogie1.axle2",
+                "/plots/vRc/measured", "/plots/aoa/bogie1.axle1", "/plots/bending/bogie1.axle2",
+                "/plots/creepage/bogie1.axle1.left/tread", "/plots/normal_force/bogie1.axle1.right/flange",
+                "/plots/creep_force/bogie1.axle2.right/tread", "/characteristic/law",
                 "/spectrum/psd", "/summary"}
-    expected |= {f"/world/bodies/{b}" for b in ("carbody", "frame")}
-    expected |= {f"/world/bodies/{p}_{w}" for w in WHEELS for p in ("hub", "rim")}
+    expected |= {f"/world/bodies/{b}" for b in ("carbody", "bogie1.frame")}
+    expected |= {f"/world/bodies/{w}.{p}" for w in WHEELS for p in ("hub", "rim")}
     expected |= {f"/world/contacts/{w}/{c}" for w in WHEELS
                  for c in ("points", "normal_force", "creep_force")}
     assert expected <= set(rec)
-    assert "/plots/creepage/leading_left/flange_back" not in rec  # never in contact
+    assert "/plots/creepage/bogie1.axle1.left/flange_back" not in rec  # never in contact
 
 
 def test_detailed_transforms_equal_the_saved_poses(detailed_run, detailed_recordings):
     rec = detailed_recordings[1.0]  # true scale: rims drawn where they are
     with np.load(detailed_run / "timeseries.npz") as npz:
         t_saved = npz["t"]
-        for body in ("carbody", "hub_trailing_right", "rim_leading_left"):
+        for body in ("carbody", "bogie1.axle2.right.hub", "bogie1.axle1.left.rim"):
             t, step, trans = temporal(rec, f"/world/bodies/{body}", "Transform3D:translation")
             _, _, quat = temporal(rec, f"/world/bodies/{body}", "Transform3D:quaternion")
             np.testing.assert_allclose(t, t_saved, atol=NS)
@@ -492,14 +494,14 @@ def test_detailed_transforms_equal_the_saved_poses(detailed_run, detailed_record
 
 def test_detailed_exaggeration_scales_rim_and_beam_deflection(detailed_run, detailed_recordings):
     with np.load(detailed_run / "timeseries.npz") as npz:
-        hub, rim = npz["body.hub_leading_left.position"], npz["body.rim_leading_left.position"]
-        line = npz["axle.leading.centreline"]
+        hub, rim = npz["body.bogie1.axle1.left.hub.position"], npz["body.bogie1.axle1.left.rim.position"]
+        line = npz["axle.bogie1.axle1.centreline"]
     for factor, rec in detailed_recordings.items():
-        _, _, trans = temporal(rec, "/world/bodies/rim_leading_left", "Transform3D:translation")
+        _, _, trans = temporal(rec, "/world/bodies/bogie1.axle1.left.rim", "Transform3D:translation")
         shown = np.array([v[0] for v in trans])
         # the rim's offset from the hub is zero at t[0]: shown = hub + factor (rim − hub)
         np.testing.assert_allclose(shown - hub, factor * (rim - hub), atol=2 * F32_ATOL_M)
-        _, _, strips = temporal(rec, "/world/axles/leading", "LineStrips3D:strips")
+        _, _, strips = temporal(rec, "/world/axles/bogie1.axle1", "LineStrips3D:strips")
         mid = np.array([s[0][4] for s in strips])
         chord_mid = 0.5 * (line[:, 0] + line[:, -1])
         np.testing.assert_allclose(mid - chord_mid, factor * (line[:, 4] - chord_mid),
@@ -513,12 +515,12 @@ def test_detailed_rim_exaggeration_apart_from_the_beams(detailed_run, tmp_path):
     log_detailed_run(detailed_run, rrd=str(rrd), exaggeration=5000.0, rim_exaggeration=50.0)
     rec = read_rrd(rrd)
     with np.load(detailed_run / "timeseries.npz") as npz:
-        hub, rim = npz["body.hub_leading_left.position"], npz["body.rim_leading_left.position"]
-        line = npz["axle.leading.centreline"]
-    _, _, trans = temporal(rec, "/world/bodies/rim_leading_left", "Transform3D:translation")
+        hub, rim = npz["body.bogie1.axle1.left.hub.position"], npz["body.bogie1.axle1.left.rim.position"]
+        line = npz["axle.bogie1.axle1.centreline"]
+    _, _, trans = temporal(rec, "/world/bodies/bogie1.axle1.left.rim", "Transform3D:translation")
     shown = np.array([v[0] for v in trans])
     np.testing.assert_allclose(shown - hub, 50.0 * (rim - hub), atol=2 * F32_ATOL_M)
-    _, _, strips = temporal(rec, "/world/axles/leading", "LineStrips3D:strips")
+    _, _, strips = temporal(rec, "/world/axles/bogie1.axle1", "LineStrips3D:strips")
     mid = np.array([s[0][4] for s in strips])
     chord_mid = 0.5 * (line[:, 0] + line[:, -1])
     np.testing.assert_allclose(mid - chord_mid, 5000.0 * (line[:, 4] - chord_mid),
@@ -552,14 +554,14 @@ def test_detailed_wheel_series_one_hue_per_wheel_shaded_by_slot(detailed_run, de
 def test_detailed_contacts_and_force_arrows(detailed_run, detailed_recordings):
     rec = detailed_recordings[1.0]
     with np.load(detailed_run / "timeseries.npz") as npz:
-        active = npz["contact.leading_right.active"]
-        FN = npz["contact.leading_right.normal_force"]
-        F = npz["contact.leading_right.creep_force"]
-        rot = npz["body.rim_leading_right.rotation"]
-    _, _, pts = temporal(rec, "/world/contacts/leading_right/points", "Points3D:positions")
+        active = npz["contact.bogie1.axle1.right.active"]
+        FN = npz["contact.bogie1.axle1.right.normal_force"]
+        F = npz["contact.bogie1.axle1.right.creep_force"]
+        rot = npz["body.bogie1.axle1.right.rim.rotation"]
+    _, _, pts = temporal(rec, "/world/contacts/bogie1.axle1.right/points", "Points3D:positions")
     assert [len(p) for p in pts] == list(active.sum(axis=1))
-    _, _, vec = temporal(rec, "/world/contacts/leading_right/normal_force", "Arrows3D:vectors")
-    _, _, tang = temporal(rec, "/world/contacts/leading_right/creep_force", "Arrows3D:vectors")
+    _, _, vec = temporal(rec, "/world/contacts/bogie1.axle1.right/normal_force", "Arrows3D:vectors")
+    _, _, tang = temporal(rec, "/world/contacts/bogie1.axle1.right/creep_force", "Arrows3D:vectors")
     i = int(np.nonzero(active[:, 1])[0][0])  # a step in flange contact
     np.testing.assert_allclose(np.array(vec[i])[:, 2], scene.FORCE_SCALE * FN[i, :2], rtol=1e-6)
     # normal = z: the contact frame is the rim's (track) frame, e_x along the track
@@ -590,10 +592,10 @@ def test_detailed_track_is_rebuilt_from_the_scenario(detailed_recordings):
 def test_detailed_scalars_only_where_the_slot_is_in_contact(detailed_run, detailed_recordings):
     rec = detailed_recordings[50.0]
     with np.load(detailed_run / "timeseries.npz") as npz:
-        active = npz["contact.leading_right.active"][:, 1]
-        t_saved, FN = npz["t"], npz["contact.leading_right.normal_force"][:, 1]
+        active = npz["contact.bogie1.axle1.right.active"][:, 1]
+        t_saved, FN = npz["t"], npz["contact.bogie1.axle1.right.normal_force"][:, 1]
         vrc = npz["yRc_dot"]
-    t, _, y = scalars(rec, "/plots/normal_force/leading_right/flange")
+    t, _, y = scalars(rec, "/plots/normal_force/bogie1.axle1.right/flange")
     np.testing.assert_allclose(t, t_saved[active], atol=NS)
     np.testing.assert_array_equal(y, FN[active])
     _, _, v = scalars(rec, "/plots/vRc/measured")

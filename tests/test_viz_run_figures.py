@@ -151,7 +151,7 @@ def test_a_very_short_run_still_logs_and_draws(tmp_path):
     rrd = tmp_path / "short.rrd"
     log_detailed_run(out, rrd=str(rrd))
     rec = read_rrd(rrd)
-    assert "/world/bodies/frame" in rec and "/spectrum/psd" not in rec
+    assert "/world/bodies/bogie1.frame" in rec and "/spectrum/psd" not in rec
     args = SimpleNamespace(target=str(out), model=None, overrides=[])
     assert len(write_run_figures(args, tmp_path / "figs")) == 4
 
@@ -170,7 +170,7 @@ def _sine_run(f0: float, amplitude: float, centre: float) -> run_data.Oscillatio
     t = np.arange(0.0, 3.0, 5e-4)
     v = centre + amplitude * np.sin(2 * np.pi * f0 * t)
     return run_data.Oscillation(t, v, v / 4.0, -1e4 * np.ones_like(t), 3e4 * np.ones_like(t),
-                                4.0, 0.0, "leading_left", centre=centre)
+                                4.0, 0.0, "bogie1.axle1.left", centre=centre)
 
 
 def _context(osc, pred, summary=None):
@@ -260,7 +260,7 @@ def test_characteristic_says_at_rest_instead_of_a_zero_width_range():
 
     t = np.arange(0.0, 2.0, 5e-4)
     osc = run_data.Oscillation(t, 0.175 + 0 * t, 0.0449 + 0 * t, -1.1e4 + 0 * t, 3.4e4 + 0 * t,
-                               3.9, 0.5, "leading_left", centre=0.175)
+                               3.9, 0.5, "bogie1.axle1.left", centre=0.175)
     fig = figure_characteristic(_context(osc, None), load_minimal(), "polach")
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert any(lbl.startswith("at rest over the last third: ν_y = 0.0449") for lbl in labels), \
