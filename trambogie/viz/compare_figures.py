@@ -268,8 +268,9 @@ def figure_budget(result: Mapping[str, Any]) -> Figure:
     rows = [r for r in complete_rows(result) if r.get("damping_budget_mode1")]
     fig = Figure(figsize=(max(6.0, 1.3 * len(rows) + 2.0) + 3.0, 5.0), layout="constrained")
     ax = fig.subplots()
-    colors = dict(zip(GROUP_ORDER, ("tab:red", "tab:pink", "tab:purple", "tab:blue", "tab:cyan",
-                                    "tab:green", "tab:olive", "tab:gray"), strict=True))
+    colors = dict(zip(GROUP_ORDER, ("tab:red", "tab:pink", "tab:purple", "plum", "tab:blue",
+                                    "tab:cyan", "lightblue", "tab:green", "tab:olive",
+                                    "yellowgreen", "tab:gray"), strict=True))
     for xi, row in enumerate(rows):
         up = down = 0.0
         for group, value in budget_groups(row).items():
