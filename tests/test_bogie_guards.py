@@ -90,7 +90,7 @@ def test_derailment_stops_the_run_and_names_the_wheel(tmp_path, capsys):
     summary, data = _saved(out)
     assert f": derailed; results in {out}" in printed
     message = summary["message"]
-    m = re.fullmatch(r"wheel (\w+) lifted ([\d.]+) mm above its static height "
+    m = re.fullmatch(r"wheel ([\w.]+) lifted ([\d.]+) mm above its static height "
                      r"\(threshold 0\.01 mm\) at t = (\d+\.\d+) s", message)
     assert m, message
     wheel, lift, stop_time = m.group(1), float(m.group(2)) * 1e-3, float(m.group(3))
@@ -102,9 +102,9 @@ def test_derailment_stops_the_run_and_names_the_wheel(tmp_path, capsys):
     _check_kept(summary, data, "derailed", stop_time, period)
     # the guard looks at every step: no saved sample is above the threshold yet
     for name in data["wheel_names"]:
-        z = data[f"body.rim_{name}.position"][:, 2]
+        z = data[f"body.{name}.rim.position"][:, 2]
         assert np.max(z - z[0]) <= threshold
-    z = data[f"body.rim_{wheel}.position"][:, 2]
+    z = data[f"body.{wheel}.rim.position"][:, 2]
     assert z[-1] - z[0] > 0.5 * threshold  # the named wheel was on its way up
 
 
@@ -120,7 +120,7 @@ def test_divergence_stops_the_run_and_says_where(tmp_path, capsys):
     assert message.startswith("integrator failed after t = ")
     assert "Newton did not converge even at the minimum step 1e-06 s" in message
     # the coordinate with the largest residual: a body and a coordinate name
-    assert re.search(r"largest at \w+( node \d+ of \d+)? (x|y|z|rx|ry|rz|ep[0-3])\)$", message), \
+    assert re.search(r"largest at [\w.]+( node \d+ of \d+)? (x|y|z|rx|ry|rz|ep[0-3])\)$", message), \
         message
     stop_time = float(TIME.search(message).group(1))
     assert 0.01 < stop_time < 0.3

@@ -56,12 +56,12 @@ def test_straight_running_stays_centred_and_symmetric(straight_run):
             right = smp[f"body.{axle}.right.rim.position"]
             assert left[1] == pytest.approx(-right[1], abs=1e-9)
             assert left[2] == pytest.approx(right[2], abs=1e-9)
-            nl = smp[f"contact.{axle}_left.normal_force"]
-            nr = smp[f"contact.{axle}_right.normal_force"]
+            nl = smp[f"contact.{axle}.left.normal_force"]
+            nr = smp[f"contact.{axle}.right.normal_force"]
             assert nl == pytest.approx(nr, rel=1e-6)
             # mirrored lateral creep forces (spin creep of the coned treads)
-            fl = smp[f"contact.{axle}_left.creep_force"][0]
-            fr = smp[f"contact.{axle}_right.creep_force"][0]
+            fl = smp[f"contact.{axle}.left.creep_force"][0]
+            fr = smp[f"contact.{axle}.right.creep_force"][0]
             assert fl[1] == pytest.approx(-fr[1], rel=1e-6, abs=1e-6)
         # forward motion at the prescribed speed
         assert smp["track_s"] == pytest.approx(model.initial_track_s + SPEED * smp["t"])

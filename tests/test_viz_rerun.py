@@ -543,7 +543,7 @@ def test_detailed_wheel_series_one_hue_per_wheel_shaded_by_slot(detailed_run, de
             colours[(wheel, slot)] = colour
             assert colour == rerun_log.series_colour(wheel, run_data.SLOTS.index(slot))
     assert len(colours) >= 2 and len(set(colours.values())) == len(colours)
-    wheels = list(rerun_log.WHEEL_COLOURS)
+    wheels = list(rerun_log.DEFAULT_WHEELS)
     all_colours = {(w, k): rerun_log.series_colour(w, k) for w in wheels for k in range(3)}
     assert len(set(all_colours.values())) == len(all_colours)
     for w in wheels:  # a slot's shade keeps the wheel's hue

@@ -145,14 +145,17 @@ def view_hints(run: rd.Run, params: MinimalParams | None = None) -> bp.ViewHints
     if shape is not None:
         x_top, height = float(shape[0][-1, 0]), float(-shape[0][:, 1].min())
         spectrum = ((-0.05 * x_top, 1.05 * x_top), (-1.15 * height, 0.15 * height))
-    follow = names.frame_name(names.bogie_of(run.roles["leading_axle"]))
-    frame = run.data.get(f"body.{follow}.position")
+    # the camera follows the leading bogie's frame
+    frame_body = (names.frame_name(names.bogie_of(run.roles["leading_axle"]))
+                  if run.kind == rd.DETAILED else None)
+    frame = run.data.get(f"body.{frame_body}.position")
     start = None if frame is None else tuple(float(v) for v in np.asarray(frame)[0])
     window = bp.DEFAULT_CURSOR_WINDOW
     if math.isfinite(f_peak) and f_peak > 0:
         window = min(CURSOR_PERIODS / f_peak, 0.5 * float(run.t[-1] - run.t[0]))
     return bp.ViewHints(characteristic=characteristic, spectrum=spectrum, frame_start=start,
-                        cursor_window=window, follow=f"world/bodies/{follow}")
+                        cursor_window=window,
+                        follow=bp.FOLLOW if frame_body is None else f"world/bodies/{frame_body}")
 
 
 # ---- sinks --------------------------------------------------------------------------------
