@@ -640,7 +640,7 @@ class BogieModel:
         if not hasattr(self, "_labels"):
             h = self.h
             nodes = {h.traction_node: "traction", self._body_node(h.carbody): names.CARBODY,
-                     self._body_node(h.frame): names.frame_name(names.bogie_of(AXLES[0]))}
+                     self._body_node(h.frame): names.frame_name(names.bogie_of(next(iter(h.axles))))}
             for a, beam in h.axles.items():
                 for k, node in enumerate(beam.line):
                     nodes.setdefault(node, f"{a} node {k} of {len(beam.line)}")
