@@ -108,3 +108,29 @@ def test_body_kinds():
     assert nm.body_kind("bogie1.axle1.left.wheel") == "wheel"
     assert nm.body_kind("bogie1.axle1") == "axle"
     assert nm.wheel_of_body("bogie1.axle2.right.hub") == "bogie1.axle2.right"
+
+
+def test_results_of_before_issue_12_load_under_todays_names(tmp_path):
+    """A results directory with the old keys loads renamed, its roles resolved from the
+    summary's curve direction (the viewer, the run figures and `trambogie polygon`)."""
+    import json
+
+    import numpy as np
+
+    from trambogie.viz.run_data import load_run
+
+    t = np.linspace(0.0, 1.0, 5)
+    old = ["leading_left", "leading_right", "trailing_left", "trailing_right"]
+    np.savez(tmp_path / "timeseries.npz", t=t, step=np.arange(5), track_s=4.0 * t,
+             yRc_dot=0.0 * t, body_names=np.array(["carbody", "frame"]), wheel_names=np.array(old),
+             **{"aoa.leading": 0.0 * t, "aoa.trailing": 0.0 * t,
+                "contact.leading_right.normal_force": np.ones((5, 3)),
+                "body.frame.position": np.zeros((5, 3))})
+    (tmp_path / "summary.json").write_text(json.dumps(
+        {"status": "completed", "scenario": {"track": {"curve_direction": "right"}}}))
+    run = load_run(tmp_path)
+    assert run.axles == list(ONE) and run.wheels == list(nm.wheel_names(ONE))
+    assert run.names == ["carbody", "bogie1.frame"]
+    assert run.roles["inner_leading_wheel"] == "bogie1.axle1.right"
+    assert run["contact.bogie1.axle1.right.normal_force"].shape == (5, 3)
+    assert "body.bogie1.frame.position" in run.data and "aoa.bogie1.axle2" in run.data

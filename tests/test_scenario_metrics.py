@@ -218,3 +218,36 @@ def test_irregular_samples_are_put_on_a_uniform_grid():
     assert m["vibration_frequency_hz"] == pytest.approx(F, abs=0.1)
     assert m["limit_cycle_vRc_amplitude"] == pytest.approx(a_lc, rel=5e-3)
     assert m["growth_rate_per_s"] == pytest.approx(sigma, rel=0.01)
+
+
+def test_assessment_iterates_over_every_axle_of_a_two_bogie_vehicle():
+    """A module on two bogies (8 wheels): the guiding force ΣY = -(Y_left + Y_right) of the
+    rails on each wheelset (EN 14363's track-shift force) is found for all four axles, each
+    from its own wheels, and the roles of a right curve pick the leading bogie's first axle."""
+    from trambogie.scenario.metrics import AssessmentSettings, assessment_series
+
+    axles = default_axle_names((2, 2))
+    wheels = [f"{a}.{s}" for a in axles for s in ("left", "right")]
+    n = 50
+    data: dict = {"t": np.linspace(0.0, 1.0, n), "axle_names": np.array(axles),
+                  "wheel_names": np.array(wheels)}
+    lateral = {}
+    for i, w in enumerate(wheels):
+        force = np.zeros((n, 3, 3))
+        force[:, 0, 1] = lateral[w] = 1e3 * (i + 1) * (1 if w.endswith("left") else -0.5)
+        force[:, 0, 2] = 35e3  # tread only, vertical load
+        data[f"contact.{w}.force_track"] = force
+        data[f"contact.{w}.contact_angle"] = np.zeros((n, 3))
+        data[f"contact.{w}.normal_force"] = np.c_[np.full(n, 35e3), np.zeros((n, 2))]
+        data[f"contact.{w}.creep_force"] = np.zeros((n, 3, 3))
+        data[f"contact.{w}.creepage"] = np.zeros((n, 3, 3))
+        data[f"contact.{w}.active"] = np.c_[np.ones(n, bool), np.zeros((n, 2), bool)]
+    series = assessment_series(data, AssessmentSettings(mu=0.36))
+    for a in axles:
+        expected = -(lateral[f"{a}.left"] + lateral[f"{a}.right"])
+        np.testing.assert_allclose(series[f"axle.{a}.guiding_force"], expected, rtol=1e-12)
+    assert {k for k in series if k.startswith("wheel.") and k.endswith(".Y")} == {
+        f"wheel.{w}.Y" for w in wheels}
+    roles = resolve_roles(axles, "right")
+    assert roles["inner_leading_wheel"] == "bogie1.axle1.right"
+    assert roles["trailing_axle"] == "bogie1.axle2"
