@@ -94,7 +94,7 @@ def test_derailment_stops_the_run_and_names_the_wheel(tmp_path, capsys):
                      r"\(threshold 0\.01 mm\) at t = (\d+\.\d+) s", message)
     assert m, message
     wheel, lift, stop_time = m.group(1), float(m.group(2)) * 1e-3, float(m.group(3))
-    assert wheel in model_module.WHEEL_NAMES
+    assert wheel in summary["wheel_names"]
     # checked at every step (h = 0.1 ms), so the reported lift is only just above it
     assert threshold < lift < 1.2 * threshold
     assert 0.01 < stop_time < 0.1  # after the curve entry, before t_end
