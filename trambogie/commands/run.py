@@ -78,10 +78,20 @@ def _summary_line(summary: dict) -> str:
         fmt("angle_of_attack_leading", ".4f", " rad"),
         f"flange_contact_outer_leading = {summary.get('flange_contact_outer_leading')}",
         fmt("inner_leading_normal_force", ".0f", " N"),
+        *_roles_line(summary),
         fmt("simulated_time_s", ".3f", " s") + ", " + fmt("wall_time_s", ".1f", " s")
         + ", " + fmt("real_time_factor", ".3f", ""),
         *_assessment_lines(summary),
     ])
+
+
+def _roles_line(summary: dict) -> list[str]:
+    """Which parts the role-named figures above are (summary.json ``roles``)."""
+    roles = summary.get("roles") or {}
+    keys = ("leading_axle", "inner_leading_wheel", "outer_leading_wheel")
+    if not all(k in roles for k in keys):
+        return []
+    return ["roles: " + ", ".join(f"{k} = {roles[k]}" for k in keys)]
 
 
 def _assessment_lines(summary: dict) -> list[str]:
