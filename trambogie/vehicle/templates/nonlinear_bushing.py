@@ -1,0 +1,186 @@
+"""Nonlinear bushing: a force-deflection table per direction (kind "suspension").
+
+The element of a primary or secondary rubber spring whose stiffness rises with deflection
+(a chevron or conical rubber spring, a rubber-metal bush with progressive end zones).  Per
+direction i of [x, y, z, rx, ry, rz], in the upper marker's frame (x along the track, y left,
+z up) and like the linear ``bushing`` (contract §2 of issue 12)::
+
+    f_i = F_i(Δ_i) + d_i Δ̇_i
+
+acting as -f on the lower marker and +f on the upper one, with Δ the relative displacement
+and the relative Tait-Bryan angles of the lower marker against the upper one and Δ̇ the
+relative velocity and angular velocity (Exudyn's ``RigidBodySpringDamper``).  F_i is
+
+- the table ``table_<i>`` = [[deflection, force], ...] (m and N, or rad and N m): linear
+  interpolation between its points, the end segments' slopes continued outside the table
+  (:mod:`trambogie.vehicle.piecewise`); deflections strictly increasing, forces not falling;
+  its value at zero deflection is ``preload_<i>`` (0: the table passes through the origin), or
+- k_i Δ_i (key ``k<i>``) in a direction without a table.
+
+The directions are uncoupled, as in the linear bushing; the Jacobian of Newton's method is
+Exudyn's numerical differentiation of the connector's force.
+
+Speed: the characteristic is compiled once into an Exudyn symbolic user function
+(``exudyn.symbolic``: an expression tree evaluated in C++, no Python call per residual) in
+the ramp form f(x) = f0 + s0 (x - x0) + Σ Δs_k max(0, x - x_k), which is exactly the
+interpolated and extrapolated table.  ``benchmarks/bench_suspension_elements.py`` measures
+its cost per call against the linear bushing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from trambogie.params import ParameterError, param
+from trambogie.vehicle import piecewise
+
+KIND = "suspension"
+TYPE = "nonlinear_bushing"
+DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
+_UF_ARGS = 12  # springForceTorqueUserFunction(mbs, t, itemNumber, displacement, rotation, ...)
+
+
+def _what(axis: str) -> str:
+    return f"rotation about {axis[1]}" if axis.startswith("r") else f"translation along {axis}"
+
+
+def _rot(axis: str) -> bool:
+    return axis.startswith("r")
+
+
+def _k(axis: str):
+    unit = "N m/rad" if _rot(axis) else "N/m"
+    return param("suspension", unit, f"linear stiffness, {_what(axis)} (a direction without "
+                 "a table)", "nonnegative", default=0.0)
+
+
+def _d(axis: str):
+    unit = "N m s/rad" if _rot(axis) else "N s/m"
+    return param("suspension", unit, f"viscous damping, {_what(axis)}", "nonnegative",
+                 default=0.0)
+
+
+def _table(axis: str):
+    unit = "[rad, N m]" if _rot(axis) else "[m, N]"
+    return param("suspension", unit, f"force-deflection table {_what(axis)}: [[deflection, "
+                 "force], ...], linear between points, end slopes continued outside; "
+                 "empty: linear with the direction's k", default=())
+
+
+def _preload(axis: str):
+    unit = "N m" if _rot(axis) else "N"
+    return param("suspension", unit, f"force of the table at zero deflection, {_what(axis)} "
+                 "(0: the table passes through the origin)", default=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Params:
+    kx: float = _k("x")
+    ky: float = _k("y")
+    kz: float = _k("z")
+    krx: float = _k("rx")
+    kry: float = _k("ry")
+    krz: float = _k("rz")
+    dx: float = _d("x")
+    dy: float = _d("y")
+    dz: float = _d("z")
+    drx: float = _d("rx")
+    dry: float = _d("ry")
+    drz: float = _d("rz")
+    table_x: tuple[tuple[float, ...], ...] = _table("x")
+    table_y: tuple[tuple[float, ...], ...] = _table("y")
+    table_z: tuple[tuple[float, ...], ...] = _table("z")
+    table_rx: tuple[tuple[float, ...], ...] = _table("rx")
+    table_ry: tuple[tuple[float, ...], ...] = _table("ry")
+    table_rz: tuple[tuple[float, ...], ...] = _table("rz")
+    preload_x: float = _preload("x")
+    preload_y: float = _preload("y")
+    preload_z: float = _preload("z")
+    preload_rx: float = _preload("rx")
+    preload_ry: float = _preload("ry")
+    preload_rz: float = _preload("rz")
+
+    def validate(self, source: str) -> None:
+        """Tables well formed and through (0, preload); a table or a k per direction."""
+        where = f"{source}: {TYPE}"
+        for axis in DIRECTIONS:
+            table = getattr(self, f"table_{axis}")
+            preload = getattr(self, f"preload_{axis}")
+            if not table:
+                if preload != 0.0:
+                    raise ParameterError(f"{where}: parameter 'preload_{axis}' needs a table "
+                                         f"'table_{axis}' (a linear direction has no preload)")
+                continue
+            if getattr(self, f"k{axis}") != 0.0:
+                raise ParameterError(f"{where}: give 'table_{axis}' or 'k{axis}', not both")
+            x, f = piecewise.check_table(table, where, f"table_{axis}")
+            at_zero = float(piecewise.evaluate(x, f, 0.0))
+            scale = max(float(abs(f).max()), abs(preload), 1.0)
+            # relative round-off of the interpolation, not a physical tolerance
+            if abs(at_zero - preload) > 1e-9 * scale:
+                raise ParameterError(
+                    f"{where}: parameter 'table_{axis}' gives {at_zero:.6g} at zero deflection "
+                    f"but 'preload_{axis}' is {preload:.6g}: a table must pass through the "
+                    "origin or state its preload")
+
+    def characteristic(self, axis: str) -> piecewise.Ramps:
+        """F_i of direction ``axis`` in ramp form (a linear k is a one-segment table)."""
+        table = getattr(self, f"table_{axis}")
+        if not table:
+            k = getattr(self, f"k{axis}")
+            return piecewise.Ramps(x0=0.0, value=0.0, slope=k, breaks=(), kinks=())
+        x, f = piecewise.check_table(table, TYPE, f"table_{axis}")
+        return piecewise.ramps(x, f)
+
+    @property
+    def damping(self) -> tuple[float, ...]:
+        """[dx, dy, dz, drx, dry, drz] (N s/m, N m s/rad)."""
+        return tuple(getattr(self, f"d{a}") for a in DIRECTIONS)
+
+
+def force_function(p: Params):
+    """The springForceTorqueUserFunction of ``p`` (plain Python, to be recorded
+    symbolically; it also evaluates with floats and ``maximum=max``)."""
+    import exudyn as exu
+
+    curves = [p.characteristic(a) for a in DIRECTIONS]
+    damping = p.damping
+    smax = exu.symbolic.max
+
+    # the argument names are Exudyn's (the recorder reads them from the code object)
+    def nonlinear_bushing_force(mbs, t, itemNumber, displacement, rotation, velocity,
+                                angularVelocity, stiffness, damping_matrix, rotJ0, rotJ1,
+                                offset):
+        out = []
+        for i, curve in enumerate(curves):
+            q = displacement[i] if i < 3 else rotation[i - 3]
+            v = velocity[i] if i < 3 else angularVelocity[i - 3]
+            out.append(curve(q, smax) + damping[i] * v)
+        return out
+
+    assert nonlinear_bushing_force.__code__.co_argcount == _UF_ARGS
+    return nonlinear_bushing_force
+
+
+def symbolic_function(mbs, function):
+    """Record ``function`` as an Exudyn symbolic springForceTorqueUserFunction, kept alive
+    in ``mbs.variables`` (Exudyn holds only a reference to the expression tree)."""
+    import exudyn.advancedUtilities as eau
+
+    symbolic = eau.CreateSymbolicUserFunction(
+        mbs, function, "springForceTorqueUserFunction",
+        itemTypeName="ObjectConnectorRigidBodySpringDamper")
+    mbs.variables.setdefault("trambogie_symbolic_functions", []).append(symbolic)
+    return symbolic
+
+
+def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
+    """One ``RigidBodySpringDamper`` with the compiled characteristic (contract §2)."""
+    import exudyn.utilities as eu
+    import numpy as np
+
+    function = symbolic_function(mbs, force_function(p))
+    return [mbs.AddObject(eu.RigidBodySpringDamper(
+        name=name, markerNumbers=[marker0, marker1],
+        stiffness=np.diag([p.characteristic(a).slope for a in DIRECTIONS]),
+        damping=np.diag(p.damping), springForceTorqueUserFunction=function))]
