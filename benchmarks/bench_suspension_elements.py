@@ -50,16 +50,15 @@ def linear_table(k: float, span: float = 0.05) -> list[list[float]]:
 
 
 def python_force(p, counter: list[int]):
-    """The nonlinear bushing's force as a plain-Python user function (math on scalars)."""
-    curves = [p.characteristic(a) for a in nonlinear_bushing.DIRECTIONS]
-    damping = p.damping
+    """The nonlinear bushing's force as a plain-Python user function (the template's own
+    force function with the built-in ``max``), counting its calls."""
+    inner = nonlinear_bushing.force_function(p, maximum=max)
 
     def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
               stiffness, damping_matrix, rotJ0, rotJ1, offset):
         counter[0] += 1
-        q = (*displacement, *rotation)
-        v = (*velocity, *angularVelocity)
-        return [curves[i](q[i], max) + damping[i] * v[i] for i in range(6)]
+        return inner(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
+                     stiffness, damping_matrix, rotJ0, rotJ1, offset)
 
     return force
 

@@ -33,44 +33,39 @@ from dataclasses import dataclass
 
 from trambogie.params import ParameterError, param
 from trambogie.vehicle import piecewise
+from trambogie.vehicle.suspension_common import (
+    DIRECTIONS,
+    coordinates,
+    describe,
+    record_symbolic,
+    unit,
+)
 
 KIND = "suspension"
 TYPE = "nonlinear_bushing"
-DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
-_UF_ARGS = 12  # springForceTorqueUserFunction(mbs, t, itemNumber, displacement, rotation, ...)
-
-
-def _what(axis: str) -> str:
-    return f"rotation about {axis[1]}" if axis.startswith("r") else f"translation along {axis}"
-
-
-def _rot(axis: str) -> bool:
-    return axis.startswith("r")
 
 
 def _k(axis: str):
-    unit = "N m/rad" if _rot(axis) else "N/m"
-    return param("suspension", unit, f"linear stiffness, {_what(axis)} (a direction without "
-                 "a table)", "nonnegative", default=0.0)
+    return param("suspension", unit(axis, "N/m", "N m/rad"), f"linear stiffness, "
+                 f"{describe(axis)} (a direction without a table)", "nonnegative", default=0.0)
 
 
 def _d(axis: str):
-    unit = "N m s/rad" if _rot(axis) else "N s/m"
-    return param("suspension", unit, f"viscous damping, {_what(axis)}", "nonnegative",
-                 default=0.0)
+    return param("suspension", unit(axis, "N s/m", "N m s/rad"),
+                 f"viscous damping, {describe(axis)}", "nonnegative", default=0.0)
 
 
 def _table(axis: str):
-    unit = "[rad, N m]" if _rot(axis) else "[m, N]"
-    return param("suspension", unit, f"force-deflection table {_what(axis)}: [[deflection, "
-                 "force], ...], linear between points, end slopes continued outside; "
-                 "empty: linear with the direction's k", default=())
+    return param("suspension", unit(axis, "[m, N]", "[rad, N m]"),
+                 f"force-deflection table, {describe(axis)}: [[deflection, force], ...], "
+                 "linear between points, end slopes continued outside; empty: linear with "
+                 "the direction's k", default=())
 
 
 def _preload(axis: str):
-    unit = "N m" if _rot(axis) else "N"
-    return param("suspension", unit, f"force of the table at zero deflection, {_what(axis)} "
-                 "(0: the table passes through the origin)", default=0.0)
+    return param("suspension", unit(axis, "N", "N m"), f"force of the table at zero "
+                 f"deflection, {describe(axis)} (0: the table passes through the origin)",
+                 default=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -138,14 +133,14 @@ class Params:
         return tuple(getattr(self, f"d{a}") for a in DIRECTIONS)
 
 
-def force_function(p: Params):
-    """The springForceTorqueUserFunction of ``p`` (plain Python, to be recorded
-    symbolically; it also evaluates with floats and ``maximum=max``)."""
-    import exudyn as exu
-
+def force_function(p: Params, maximum=None):
+    """The springForceTorqueUserFunction of ``p``: recorded symbolically by :func:`build`
+    (``maximum`` = ``exudyn.symbolic.max``), or a plain-Python one with ``maximum=max``."""
+    if maximum is None:
+        import exudyn as exu
+        maximum = exu.symbolic.max
     curves = [p.characteristic(a) for a in DIRECTIONS]
     damping = p.damping
-    smax = exu.symbolic.max
 
     # the argument names are Exudyn's (the recorder reads them from the code object)
     def nonlinear_bushing_force(mbs, t, itemNumber, displacement, rotation, velocity,
@@ -153,25 +148,11 @@ def force_function(p: Params):
                                 offset):
         out = []
         for i, curve in enumerate(curves):
-            q = displacement[i] if i < 3 else rotation[i - 3]
-            v = velocity[i] if i < 3 else angularVelocity[i - 3]
-            out.append(curve(q, smax) + damping[i] * v)
+            q, v = coordinates(displacement, rotation, velocity, angularVelocity, i)
+            out.append(curve(q, maximum) + damping[i] * v)
         return out
 
-    assert nonlinear_bushing_force.__code__.co_argcount == _UF_ARGS
     return nonlinear_bushing_force
-
-
-def symbolic_function(mbs, function):
-    """Record ``function`` as an Exudyn symbolic springForceTorqueUserFunction, kept alive
-    in ``mbs.variables`` (Exudyn holds only a reference to the expression tree)."""
-    import exudyn.advancedUtilities as eau
-
-    symbolic = eau.CreateSymbolicUserFunction(
-        mbs, function, "springForceTorqueUserFunction",
-        itemTypeName="ObjectConnectorRigidBodySpringDamper")
-    mbs.variables.setdefault("trambogie_symbolic_functions", []).append(symbolic)
-    return symbolic
 
 
 def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
@@ -179,7 +160,8 @@ def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
     import exudyn.utilities as eu
     import numpy as np
 
-    function = symbolic_function(mbs, force_function(p))
+    function = record_symbolic(mbs, force_function(p))
+    # K and D only inform Exudyn's drawing and reports: the user function is the force
     return [mbs.AddObject(eu.RigidBodySpringDamper(
         name=name, markerNumbers=[marker0, marker1],
         stiffness=np.diag([p.characteristic(a).slope for a in DIRECTIONS]),
