@@ -71,12 +71,19 @@ class OneBody:
 
     def statics(self) -> np.ndarray:
         self.mbs.Assemble()
-        s = exu.SimulationSettings()
-        s.staticSolver.verboseMode = 0
+        s = quiet_settings()
         s.staticSolver.newton.relativeTolerance = 1e-12
         s.staticSolver.newton.absoluteTolerance = 1e-9  # N: far below every load here
         self.mbs.SolveStatic(s)
         return self.coordinates()
+
+
+def quiet_settings() -> exu.SimulationSettings:
+    """Exudyn's defaults without console output and solution files."""
+    s = exu.SimulationSettings()
+    s.staticSolver.verboseMode = 0
+    s.solution.file.write = False
+    return s
 
 
 def integrate(system: OneBody, end: float, solver: SolverSettings, sensors=()) -> list:
@@ -128,7 +135,7 @@ def test_nonlinear_small_amplitude_stiffness_is_table_slope(load, slope):
     q = system.statics()
     mbs = system.mbs
     mbs.systemData.SetODE2Coordinates(mbs.systemData.GetODE2Coordinates(), exu.ConfigurationType.Initial)
-    _, K, _ = (np.asarray(a) for a in mbs.ComputeLinearizedSystem(exu.SimulationSettings())[:3])
+    _, K, _ = (np.asarray(a) for a in mbs.ComputeLinearizedSystem(quiet_settings())[:3])
     x_rz, f_rz = np.array(TABLE_RZ).T
     # Exudyn differentiates the connector numerically (relative step ~1e-7 on a kink-free
     # segment of a piecewise-linear law): 1e-5 relative
@@ -210,7 +217,7 @@ def test_series_eigenvalues_of_a_mass_on_it():
     system = OneBody(spring_damper_series, p)
     system.mbs.Assemble()
     M, K, D = (np.asarray(a) for a in system.mbs.ComputeLinearizedSystem(
-        exu.SimulationSettings())[:3])
+        quiet_settings())[:3])
     n = M.shape[0]
     assert np.linalg.matrix_rank(M) < n  # massless: no inertia in the stroke node
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-K, -D]])
