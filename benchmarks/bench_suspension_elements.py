@@ -15,10 +15,16 @@ in the same process, in process CPU time (``time.process_time``) and wall time:
 * ``nonlinear table``: ``nonlinear_bushing`` with 5-point progressive tables, compiled
   (symbolic) and as a plain-Python springForceTorqueUserFunction (``math`` on scalars: the
   cheapest Python form), the route the symbolic one avoids;
-* ``bump stop`` and ``series damper``: the other two templates.
+* ``linear + bump stop``: the baseline plus a lateral and yaw bump stop (clearance 10 mm
+  and 5 mrad, reached by the loads), compiled and in Python;
+* ``linear + series damper``: the baseline plus a lateral damper with end-mount stiffness
+  (three linear connectors and a massless 6-coordinate node).
 
-Per call = (element CPU - baseline CPU) / calls, calls = user-function calls (residuals
-plus the Jacobian's numerical differentiation) counted in the Python variant.
+Per call = (CPU - CPU of the variant it is measured against) / calls, calls =
+user-function calls (residuals plus the Jacobian's numerical differentiation) counted in
+the Python variant of the same force: "linear table (symbolic)" against "linear" is the
+symbolic function's own cost; a "(Python)" row against its "(symbolic)" twin is the cost
+of calling Python instead.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ import numpy as np
 
 from trambogie.bogie.solver import SolverSettings
 from trambogie.params import build
-from trambogie.vehicle.templates import nonlinear_bushing
+from trambogie.vehicle.templates import bump_stop, nonlinear_bushing, spring_damper_series
 
 K_LIN = {"kx": 2e6, "ky": 1e6, "kz": 2e6, "krx": 1e5, "kry": 1e5, "krz": 2e5}
 D_LIN = {"dx": 2e3, "dy": 2e3, "dz": 2e3, "drx": 200.0, "dry": 200.0, "drz": 200.0}
@@ -50,9 +56,12 @@ def linear_table(k: float, span: float = 0.05) -> list[list[float]]:
 
 
 def python_force(p, counter: list[int]):
-    """The nonlinear bushing's force as a plain-Python user function (the template's own
-    force function with the built-in ``max``), counting its calls."""
-    inner = nonlinear_bushing.force_function(p, maximum=max)
+    """A template's force as a plain-Python user function (its own force function with the
+    built-in ``max``, ``min``, ``pow``), counting its calls."""
+    if isinstance(p, bump_stop.Params):
+        inner = bump_stop.force_function(p, maximum=max, minimum=min, power=pow)
+    else:
+        inner = nonlinear_bushing.force_function(p, maximum=max)
 
     def force(mbs, t, itemNumber, displacement, rotation, velocity, angularVelocity,
               stiffness, damping_matrix, rotJ0, rotJ1, offset):
@@ -135,6 +144,23 @@ def variants() -> dict:
     out["nonlinear table (Python)"] = (lambda mbs, m0, m1: mbs.AddObject(eu.RigidBodySpringDamper(
         markerNumbers=[m0, m1], stiffness=np.eye(6), damping=np.eye(6),
         springForceTorqueUserFunction=python_force(nonlin, counter))), counter)
+    stop = params(bump_stop.Params, gap_y=0.01, ky=1e6, exponent_y=1.5, dy=2e3,
+                  gap_rz=0.005, krz=1e5, exponent_rz=1.5)
+    series = params(spring_damper_series.Params, cy=2e4, ksy=4e6, kpy=5e5)
+
+    def with_linear(add):
+        def both(mbs, m0, m1):
+            linear(mbs, m0, m1)
+            add(mbs, m0, m1)
+        return both
+
+    out["linear + bump stop (symbolic)"] = (with_linear(template(stop, bump_stop)), None)
+    counter_stop: list[int] = [0]
+    out["linear + bump stop (Python)"] = (with_linear(
+        lambda mbs, m0, m1: mbs.AddObject(eu.RigidBodySpringDamper(
+            markerNumbers=[m0, m1], stiffness=np.eye(6), damping=np.eye(6),
+            springForceTorqueUserFunction=python_force(stop, counter_stop)))), counter_stop)
+    out["linear + series damper"] = (with_linear(template(series, spring_damper_series)), None)
     return out
 
 
@@ -143,6 +169,8 @@ PER_CALL = {
     "linear table (symbolic)": ("linear", "linear table (Python)"),
     "linear table (Python)": ("linear", "linear table (Python)"),
     "nonlinear table (Python)": ("nonlinear table (symbolic)", "nonlinear table (Python)"),
+    "linear + bump stop (Python)": ("linear + bump stop (symbolic)",
+                                    "linear + bump stop (Python)"),
 }
 
 
@@ -158,7 +186,7 @@ def main() -> None:
     base_cpu = results["linear"][0]
     print(f"{args.bodies} bodies x {args.steps} steps (fast preset); CPU and wall seconds; "
           "ratio = CPU / CPU(linear); us/call = (CPU - CPU(against)) / calls")
-    print(f"{'variant':28s} {'CPU s':>7s} {'wall s':>7s} {'ratio':>6s} {'Newton':>7s} "
+    print(f"{'variant':31s} {'CPU s':>7s} {'wall s':>7s} {'ratio':>6s} {'Newton':>7s} "
           f"{'Jac':>4s} {'us/call':>8s}  against")
     for name, (cpu, wall, stats, _) in results.items():
         against, counted = PER_CALL.get(name, (None, None))
@@ -167,7 +195,7 @@ def main() -> None:
             shown = f"{(cpu - results[against][0]) / calls * 1e6:8.2f}  {against}"
         else:
             shown = f"{'-':>8s}"
-        print(f"{name:28s} {cpu:7.3f} {wall:7.3f} {cpu / base_cpu:6.2f} {stats['newton']:7d} "
+        print(f"{name:31s} {cpu:7.3f} {wall:7.3f} {cpu / base_cpu:6.2f} {stats['newton']:7d} "
               f"{stats['jacobians']:4d} {shown}")
     for name, (*_, n) in results.items():
         if n:
