@@ -10,7 +10,8 @@ stiff linear bushing where a test needs one direction alone:
   harmonic motion at 5 and 50 Hz, the eigenvalues of a mass on it (roots of the cubic
   m c λ³ + m k_s λ² + (k_p + k_s) c λ + k_p k_s = 0), no static load in the damper;
 - bump_stop: no force inside the clearance, k p^n (and a table) outside, an elastic impact
-  rebounds at its approach speed and penetrates to ((n+1) m v² / 2k)^(1/(n+1));
+  rebounds at its approach speed and penetrates to ((n+1) m v² / 2k)^(1/(n+1)), a damped
+  one rebounds with the Kelvin-Voigt restitution of a stop that only pushes;
 - bad input: one ParameterError naming the template and the key.
 """
 
@@ -299,13 +300,9 @@ def test_bump_stop_table_law():
         assert system.statics()[Y] == pytest.approx(expected, abs=1e-10)
 
 
-@pytest.mark.parametrize("exponent", [1.0, 1.5])
-def test_bump_stop_elastic_impact(exponent):
-    """A 500 kg body at 0.3 m/s hits the undamped stop: it leaves at 0.3 m/s (energy
-    balance) after penetrating ((n+1) m v² / 2k)^(1/(n+1)).  Trapezoidal rule (energy-
-    conserving for the smooth part), h = 1e-4 s."""
-    v0 = 0.3
-    p = make(bump_stop, gap_y=GAP, ky=K_STOP, exponent_y=exponent)
+def impact(p, v0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(y, v_y, index after leaving the stop) of a body thrown at the stop at ``v0``;
+    trapezoidal rule (energy-conserving for the smooth part), h = 1e-4 s."""
     system = OneBody(bump_stop, p, velocity=(0.0, v0, 0.0))
     solver = SolverSettings.preset("reference", integrator="trapezoidal", step_size=1e-4)
     pos, vel = integrate(system, 0.3, solver, [
@@ -314,29 +311,53 @@ def test_bump_stop_elastic_impact(exponent):
     y, vy = pos[:, 1 + Y], vel[:, 1 + Y]
     leave = np.flatnonzero((y[:-1] > GAP) & (y[1:] <= GAP))
     assert leave.size == 1  # one contact, and it ended
-    penetration = ((exponent + 1) * MASS * v0**2 / (2 * K_STOP)) ** (1 / (exponent + 1))
-    # the contact begins and ends inside a step (a kink in the force): O(h v / p) = 1e-4
-    # of the energy at h = 1e-4 s; 1e-3 bounds it
-    assert vy[leave[0] + 1] == pytest.approx(-v0, rel=1e-3)
-    assert y.max() - GAP == pytest.approx(penetration, rel=1e-3)
+    return y, vy, leave[0] + 1
 
 
-def test_bump_stop_damping_dissipates_only_in_contact():
-    """With contact damping the rebound is slower than the approach (0 < e < 1), and the
-    free flight before contact keeps its speed exactly (no damping off contact)."""
+@pytest.mark.parametrize("exponent", [1.0, 1.5])
+def test_bump_stop_elastic_impact(exponent):
+    """A 500 kg body at 0.3 m/s hits the undamped stop: it leaves at 0.3 m/s (energy
+    balance) after penetrating ((n+1) m v² / 2k)^(1/(n+1))."""
     v0 = 0.3
-    p = make(bump_stop, gap_y=GAP, ky=K_STOP, dy=2e4)
-    system = OneBody(bump_stop, p, velocity=(0.0, v0, 0.0))
-    solver = SolverSettings.preset("reference", integrator="trapezoidal", step_size=1e-4)
-    pos, vel = integrate(system, 0.3, solver, [
-        ("node", system.node, exu.OutputVariableType.Displacement),
-        ("node", system.node, exu.OutputVariableType.Velocity)])
-    y, vy = pos[:, 1 + Y], vel[:, 1 + Y]
-    before = y < GAP - 1e-4
+    y, vy, after = impact(make(bump_stop, gap_y=GAP, ky=K_STOP, exponent_y=exponent), v0)
+    penetration = ((exponent + 1) * MASS * v0**2 / (2 * K_STOP)) ** (1 / (exponent + 1))
+    # the trapezoidal rule conserves the energy of the smooth motion; what is left is the
+    # force's kink at touch and release inside a step (measured 7e-7 in speed, 4e-6 in
+    # penetration at h = 1e-4 s): 1e-4
+    assert vy[after] == pytest.approx(-v0, rel=1e-4)
+    assert y.max() - GAP == pytest.approx(penetration, rel=1e-4)
+
+
+def test_bump_stop_damped_impact_restitution():
+    """Linear stop with contact damping d (ramp depth 1 µm, i.e. none): m p'' = -(k p + d p')
+    while k p + d p' > 0 (the stop only pushes), then free flight.  Closed form: p(t) =
+    v0/ω_d e^(-ζωt) sin ω_d t; the body leaves where k p + d p' = 0, at the speed
+    -p'(t*) = e v0.  The free flight before contact keeps its speed (no damping off
+    contact)."""
+    v0, d = 0.3, 2e4
+    p = make(bump_stop, gap_y=GAP, ky=K_STOP, dy=d, damping_depth=1e-6)
+    y, vy, after = impact(p, v0)
+    omega = math.sqrt(K_STOP / MASS)
+    zeta = d / (2 * math.sqrt(K_STOP * MASS))
+    omega_d = omega * math.sqrt(1 - zeta**2)
+
+    def rate(t):
+        return v0 * math.exp(-zeta * omega * t) * (
+            math.cos(omega_d * t) - zeta * omega / omega_d * math.sin(omega_d * t))
+
+    def push(t):
+        return (K_STOP * v0 / omega_d * math.exp(-zeta * omega * t) * math.sin(omega_d * t)
+                + d * rate(t))
+
+    t_peak = math.atan2(omega_d, zeta * omega) / omega_d
+    t_leave = brentq(push, t_peak, math.pi / omega_d, xtol=1e-14)
+    restitution = -rate(t_leave) / v0
+    assert 0.3 < restitution < 0.7  # a real share of the energy is dissipated (ζ = 0.45)
+    # the 1 µm ramp and the damping force's jump at touch inside a step (d v0 over one
+    # step of 30 µm travel; measured 7e-4): 3e-3
+    assert -vy[after] / v0 == pytest.approx(restitution, rel=3e-3)
+    before = y < GAP - v0 * 1e-4
     assert np.all(vy[: np.argmax(~before)] == pytest.approx(v0, rel=1e-12))
-    leave = np.flatnonzero((y[:-1] > GAP) & (y[1:] <= GAP))
-    restitution = -vy[leave[0] + 1] / v0
-    assert 0.2 < restitution < 0.95
 
 
 # ---- bad input ------------------------------------------------------------------------------

@@ -27,110 +27,55 @@ Like the nonlinear bushing, the law is compiled into an Exudyn symbolic user fun
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from trambogie.params import ParameterError, param
 from trambogie.vehicle import piecewise
-from trambogie.vehicle.suspension_common import (
-    DIRECTIONS,
-    coordinates,
-    describe,
-    record_symbolic,
-    rotational,
-    unit,
-)
+from trambogie.vehicle import suspension_common as common
+from trambogie.vehicle.suspension_common import DIRECTIONS, TABLE, Key
 
 KIND = "suspension"
 TYPE = "bump_stop"
 
 
-def _gap(axis: str):
-    return param("suspension", unit(axis, "m", "rad"), f"clearance on each side, "
-                 f"{describe(axis)}", "nonnegative", default=0.0)
-
-
-def _k(axis: str):
-    return param("suspension", unit(axis, "N/m^n", "N m/rad^n"), f"coefficient k of the "
-                 f"contact force k p^n, {describe(axis)} (0 and no table: no stop)",
-                 "nonnegative", default=0.0)
-
-
-def _exponent(axis: str):
-    return param("suspension", "-", f"exponent n >= 1 of the contact force k p^n, "
-                 f"{describe(axis)}", "positive", default=1.0)
-
-
-def _table(axis: str):
-    return param("suspension", unit(axis, "[m, N]", "[rad, N m]"),
-                 f"contact force table, {describe(axis)}: [[penetration, force], ...] from "
-                 "[0, 0], linear between points, last slope continued; instead of k, n",
-                 default=())
-
-
-def _d(axis: str):
-    return param("suspension", unit(axis, "N s/m", "N m s/rad"), f"damping in contact, "
-                 f"{describe(axis)}", "nonnegative", default=0.0)
-
-
-@dataclass(frozen=True, kw_only=True)
-class Params:
-    gap_x: float = _gap("x")
-    gap_y: float = _gap("y")
-    gap_z: float = _gap("z")
-    gap_rx: float = _gap("rx")
-    gap_ry: float = _gap("ry")
-    gap_rz: float = _gap("rz")
-    kx: float = _k("x")
-    ky: float = _k("y")
-    kz: float = _k("z")
-    krx: float = _k("rx")
-    kry: float = _k("ry")
-    krz: float = _k("rz")
-    exponent_x: float = _exponent("x")
-    exponent_y: float = _exponent("y")
-    exponent_z: float = _exponent("z")
-    exponent_rx: float = _exponent("rx")
-    exponent_ry: float = _exponent("ry")
-    exponent_rz: float = _exponent("rz")
-    table_x: tuple[tuple[float, ...], ...] = _table("x")
-    table_y: tuple[tuple[float, ...], ...] = _table("y")
-    table_z: tuple[tuple[float, ...], ...] = _table("z")
-    table_rx: tuple[tuple[float, ...], ...] = _table("rx")
-    table_ry: tuple[tuple[float, ...], ...] = _table("ry")
-    table_rz: tuple[tuple[float, ...], ...] = _table("rz")
-    dx: float = _d("x")
-    dy: float = _d("y")
-    dz: float = _d("z")
-    drx: float = _d("rx")
-    dry: float = _d("ry")
-    drz: float = _d("rz")
-    damping_depth: float = param(
+KEYS = (
+    Key("gap_", float, ("m", "rad"), "clearance on each side, {}", "nonnegative"),
+    Key("k", float, ("N/m^n", "N m/rad^n"), "coefficient k of the contact force k p^n, {} "
+        "(0 and no table: no stop)", "nonnegative"),
+    Key("exponent_", float, ("-", "-"), "exponent n >= 1 of the contact force k p^n, {}",
+        "positive", default=1.0),
+    Key("table_", TABLE, ("[m, N]", "[rad, N m]"), "contact force table, {}: [[penetration, "
+        "force], ...] from [0, 0], linear between points, last slope continued; instead of "
+        "k, n", default=()),
+    Key("d", float, ("N s/m", "N m s/rad"), "damping in contact, {}", "nonnegative"),
+)
+EXTRA = (
+    ("damping_depth", float, param(
         "suspension", "m", "penetration over which the contact damping rises from 0 to d "
-        "(translations)", "positive", default=1e-3)
-    damping_angle: float = param(
-        "suspension", "rad", "penetration angle over which the contact damping rises from "
-        "0 to d (rotations)", "positive", default=1e-3)
+        "(translations)", "positive", default=1e-3)),
+    ("damping_angle", float, param(
+        "suspension", "rad", "penetration angle over which the contact damping rises from 0 "
+        "to d (rotations)", "positive", default=1e-3)),
+)
+
+
+class _Methods(common.TableDirections):
+    """Parameters of a bump stop (per direction: gap, k and n or a table, d)."""
 
     def validate(self, source: str) -> None:
         """One law per direction, exponents >= 1, tables from [0, 0], damping on a stop."""
         where = f"{source}: {TYPE}"
         for axis in DIRECTIONS:
-            table = getattr(self, f"table_{axis}")
-            k = getattr(self, f"k{axis}")
             n = getattr(self, f"exponent_{axis}")
             if n < 1.0:
                 raise ParameterError(f"{where}: parameter 'exponent_{axis}' = {n!r} must be "
                                      ">= 1 (a stop that softens as it is compressed)")
-            if table:
-                if k != 0.0 or n != 1.0:
-                    raise ParameterError(f"{where}: give 'table_{axis}' or 'k{axis}' "
-                                         f"(with 'exponent_{axis}'), not both")
-                x, f = piecewise.check_table(table, where, f"table_{axis}")
+            checked = self.table(axis, where, instead={"k": 0.0, "exponent_": 1.0})
+            if checked is not None:
+                x, f = checked
                 if x[0] != 0.0 or f[0] != 0.0:
                     raise ParameterError(f"{where}: parameter 'table_{axis}' must start at "
                                          f"[0, 0] (no force at first touch), got "
                                          f"[{x[0]!r}, {f[0]!r}]")
-            elif getattr(self, f"d{axis}") > 0.0 and k == 0.0:
+            elif getattr(self, f"d{axis}") > 0.0 and getattr(self, f"k{axis}") == 0.0:
                 raise ParameterError(f"{where}: parameter 'd{axis}' needs a stop in that "
                                      f"direction ('k{axis}' or 'table_{axis}')")
         if not any(self.active(a) for a in DIRECTIONS):
@@ -143,9 +88,9 @@ class Params:
 
     def contact_law(self, axis: str):
         """F_i(p, maximum, power) for p >= 0: the table's ramps or k p^n."""
-        table = getattr(self, f"table_{axis}")
-        if table:
-            curve = piecewise.ramps(*piecewise.check_table(table, TYPE, f"table_{axis}"))
+        checked = self.table(axis, TYPE)
+        if checked is not None:
+            curve = piecewise.ramps(*checked)
             return lambda p, maximum, power: curve(p, maximum)
         k, n = getattr(self, f"k{axis}"), getattr(self, f"exponent_{axis}")
         if n == 1.0:
@@ -153,7 +98,10 @@ class Params:
         return lambda p, maximum, power: k * power(p, n)
 
 
-def force_function(p: Params, maximum=None, minimum=None, power=None):
+Params = common.parameter_class(__name__, _Methods, KEYS, EXTRA)
+
+
+def force_function(p, maximum=None, minimum=None, power=None):
     """The springForceTorqueUserFunction of ``p``: recorded symbolically by :func:`build`
     (Exudyn's symbolic max, min, pow), or plain Python with ``max, min, pow``."""
     if maximum is None:
@@ -162,7 +110,7 @@ def force_function(p: Params, maximum=None, minimum=None, power=None):
     stops = []
     for i, axis in enumerate(DIRECTIONS):
         if p.active(axis):
-            depth = p.damping_angle if rotational(axis) else p.damping_depth
+            depth = p.damping_angle if common.rotational(axis) else p.damping_depth
             stops.append((i, getattr(p, f"gap_{axis}"), p.contact_law(axis),
                           getattr(p, f"d{axis}"), depth))
 
@@ -177,7 +125,7 @@ def force_function(p: Params, maximum=None, minimum=None, power=None):
                         angularVelocity, stiffness, damping, rotJ0, rotJ1, offset):
         out = [0.0] * 6
         for i, gap, law, d, depth in stops:
-            q, v = coordinates(displacement, rotation, velocity, angularVelocity, i)
+            q, v = common.coordinates(displacement, rotation, velocity, angularVelocity, i)
             upper = side(maximum(q - gap, 0.0), v, law, d, depth)
             lower = side(maximum(-q - gap, 0.0), -v, law, d, depth)
             out[i] = upper - lower
@@ -186,12 +134,12 @@ def force_function(p: Params, maximum=None, minimum=None, power=None):
     return bump_stop_force
 
 
-def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
+def build(mbs, marker0: int, marker1: int, p, name: str) -> list[int]:
     """One ``RigidBodySpringDamper`` with the compiled contact law (contract §2)."""
     import exudyn.utilities as eu
     import numpy as np
 
-    function = record_symbolic(mbs, force_function(p))
+    function = common.record_symbolic(mbs, force_function(p))
     return [mbs.AddObject(eu.RigidBodySpringDamper(
         name=name, markerNumbers=[marker0, marker1], stiffness=np.zeros((6, 6)),
         damping=np.zeros((6, 6)), springForceTorqueUserFunction=function))]

@@ -29,86 +29,48 @@ its cost per call against the linear bushing.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-from trambogie.params import ParameterError, param
+from trambogie.params import ParameterError
 from trambogie.vehicle import piecewise
 from trambogie.vehicle.suspension_common import (
     DIRECTIONS,
+    TABLE,
+    Key,
+    TableDirections,
     coordinates,
-    describe,
+    parameter_class,
     record_symbolic,
-    unit,
 )
 
 KIND = "suspension"
 TYPE = "nonlinear_bushing"
 
-
-def _k(axis: str):
-    return param("suspension", unit(axis, "N/m", "N m/rad"), f"linear stiffness, "
-                 f"{describe(axis)} (a direction without a table)", "nonnegative", default=0.0)
-
-
-def _d(axis: str):
-    return param("suspension", unit(axis, "N s/m", "N m s/rad"),
-                 f"viscous damping, {describe(axis)}", "nonnegative", default=0.0)
-
-
-def _table(axis: str):
-    return param("suspension", unit(axis, "[m, N]", "[rad, N m]"),
-                 f"force-deflection table, {describe(axis)}: [[deflection, force], ...], "
-                 "linear between points, end slopes continued outside; empty: linear with "
-                 "the direction's k", default=())
+KEYS = (
+    Key("k", float, ("N/m", "N m/rad"), "linear stiffness, {} (a direction without a table)",
+        "nonnegative"),
+    Key("d", float, ("N s/m", "N m s/rad"), "viscous damping, {}", "nonnegative"),
+    Key("table_", TABLE, ("[m, N]", "[rad, N m]"), "force-deflection table, {}: "
+        "[[deflection, force], ...], linear between points, end slopes continued outside; "
+        "empty: linear with the direction's k", default=()),
+    Key("preload_", float, ("N", "N m"), "force of the table at zero deflection, {} "
+        "(0: the table passes through the origin)"),
+)
 
 
-def _preload(axis: str):
-    return param("suspension", unit(axis, "N", "N m"), f"force of the table at zero "
-                 f"deflection, {describe(axis)} (0: the table passes through the origin)",
-                 default=0.0)
-
-
-@dataclass(frozen=True, kw_only=True)
-class Params:
-    kx: float = _k("x")
-    ky: float = _k("y")
-    kz: float = _k("z")
-    krx: float = _k("rx")
-    kry: float = _k("ry")
-    krz: float = _k("rz")
-    dx: float = _d("x")
-    dy: float = _d("y")
-    dz: float = _d("z")
-    drx: float = _d("rx")
-    dry: float = _d("ry")
-    drz: float = _d("rz")
-    table_x: tuple[tuple[float, ...], ...] = _table("x")
-    table_y: tuple[tuple[float, ...], ...] = _table("y")
-    table_z: tuple[tuple[float, ...], ...] = _table("z")
-    table_rx: tuple[tuple[float, ...], ...] = _table("rx")
-    table_ry: tuple[tuple[float, ...], ...] = _table("ry")
-    table_rz: tuple[tuple[float, ...], ...] = _table("rz")
-    preload_x: float = _preload("x")
-    preload_y: float = _preload("y")
-    preload_z: float = _preload("z")
-    preload_rx: float = _preload("rx")
-    preload_ry: float = _preload("ry")
-    preload_rz: float = _preload("rz")
+class _Methods(TableDirections):
+    """Parameters of a nonlinear bushing (per direction: k or table, preload, d)."""
 
     def validate(self, source: str) -> None:
         """Tables well formed and through (0, preload); a table or a k per direction."""
         where = f"{source}: {TYPE}"
         for axis in DIRECTIONS:
-            table = getattr(self, f"table_{axis}")
             preload = getattr(self, f"preload_{axis}")
-            if not table:
+            checked = self.table(axis, where, instead={"k": 0.0})
+            if checked is None:
                 if preload != 0.0:
                     raise ParameterError(f"{where}: parameter 'preload_{axis}' needs a table "
                                          f"'table_{axis}' (a linear direction has no preload)")
                 continue
-            if getattr(self, f"k{axis}") != 0.0:
-                raise ParameterError(f"{where}: give 'table_{axis}' or 'k{axis}', not both")
-            x, f = piecewise.check_table(table, where, f"table_{axis}")
+            x, f = checked
             at_zero = float(piecewise.evaluate(x, f, 0.0))
             scale = max(float(abs(f).max()), abs(preload), 1.0)
             # relative round-off of the interpolation, not a physical tolerance
@@ -120,12 +82,11 @@ class Params:
 
     def characteristic(self, axis: str) -> piecewise.Ramps:
         """F_i of direction ``axis`` in ramp form (a linear k is a one-segment table)."""
-        table = getattr(self, f"table_{axis}")
-        if not table:
+        checked = self.table(axis, TYPE)
+        if checked is None:
             k = getattr(self, f"k{axis}")
             return piecewise.Ramps(x0=0.0, value=0.0, slope=k, breaks=(), kinks=())
-        x, f = piecewise.check_table(table, TYPE, f"table_{axis}")
-        return piecewise.ramps(x, f)
+        return piecewise.ramps(*checked)
 
     @property
     def damping(self) -> tuple[float, ...]:
@@ -133,7 +94,10 @@ class Params:
         return tuple(getattr(self, f"d{a}") for a in DIRECTIONS)
 
 
-def force_function(p: Params, maximum=None):
+Params = parameter_class(__name__, _Methods, KEYS)
+
+
+def force_function(p, maximum=None):
     """The springForceTorqueUserFunction of ``p``: recorded symbolically by :func:`build`
     (``maximum`` = ``exudyn.symbolic.max``), or a plain-Python one with ``maximum=max``."""
     if maximum is None:
@@ -155,7 +119,7 @@ def force_function(p: Params, maximum=None):
     return nonlinear_bushing_force
 
 
-def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
+def build(mbs, marker0: int, marker1: int, p, name: str) -> list[int]:
     """One ``RigidBodySpringDamper`` with the compiled characteristic (contract §2)."""
     import exudyn.utilities as eu
     import numpy as np

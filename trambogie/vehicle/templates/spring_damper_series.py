@@ -41,56 +41,30 @@ M (e.g. ``scipy.linalg.eig(A, B)`` of the first-order form), not invert M.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from trambogie.params import ParameterError, param
-from trambogie.vehicle.suspension_common import DIRECTIONS, describe, unit
+from trambogie.vehicle.suspension_common import DIRECTIONS, Key, parameter_class
 
 KIND = "suspension"
 TYPE = "spring_damper_series"
 
 
-def _c(axis: str):
-    return param("suspension", unit(axis, "N s/m", "N m s/rad"), f"damper coefficient c, "
-                 f"{describe(axis)} (0: no damper in this direction)", "nonnegative",
-                 default=0.0)
+KEYS = (
+    Key("c", float, ("N s/m", "N m s/rad"), "damper coefficient c, {} (0: no damper in this "
+        "direction)", "nonnegative"),
+    Key("ks", float, ("N/m", "N m/rad"), "end-mount (bush) stiffness k_s in series with the "
+        "damper, {}", "nonnegative"),
+    Key("kp", float, ("N/m", "N m/rad"), "parallel spring k_p, {}", "nonnegative"),
+)
+EXTRA = (
+    ("tie_stiffness", float, param(
+        "suspension", "N/m, N m/rad", "stiffness that holds the massless internal node to the "
+        "upper marker in the directions without a damper (carries no force; 0: the stiffest "
+        "k_s)", "nonnegative", default=0.0)),
+)
 
 
-def _ks(axis: str):
-    return param("suspension", unit(axis, "N/m", "N m/rad"), f"end-mount (bush) stiffness "
-                 f"k_s in series with the damper, {describe(axis)}", "nonnegative",
-                 default=0.0)
-
-
-def _kp(axis: str):
-    return param("suspension", unit(axis, "N/m", "N m/rad"), f"parallel spring k_p, "
-                 f"{describe(axis)}", "nonnegative", default=0.0)
-
-
-@dataclass(frozen=True, kw_only=True)
-class Params:
-    cx: float = _c("x")
-    cy: float = _c("y")
-    cz: float = _c("z")
-    crx: float = _c("rx")
-    cry: float = _c("ry")
-    crz: float = _c("rz")
-    ksx: float = _ks("x")
-    ksy: float = _ks("y")
-    ksz: float = _ks("z")
-    ksrx: float = _ks("rx")
-    ksry: float = _ks("ry")
-    ksrz: float = _ks("rz")
-    kpx: float = _kp("x")
-    kpy: float = _kp("y")
-    kpz: float = _kp("z")
-    kprx: float = _kp("rx")
-    kpry: float = _kp("ry")
-    kprz: float = _kp("rz")
-    tie_stiffness: float = param(
-        "suspension", "N/m, N m/rad", "stiffness that holds the massless internal node to "
-        "the upper marker in the directions without a damper (carries no force; 0: the "
-        "stiffest k_s)", "nonnegative", default=0.0)
+class _Methods:
+    """Parameters of a damper with end-mount stiffness (per direction: c, k_s, k_p)."""
 
     def validate(self, source: str) -> None:
         """A damper needs its mount stiffness (k_s = 0 would be no connection at all)."""
@@ -120,6 +94,9 @@ class Params:
         if c == 0.0:
             return complex(kp)
         return kp + ks * c * 1j * omega / (ks + c * 1j * omega)
+
+
+Params = parameter_class(__name__, _Methods, KEYS, EXTRA)
 
 
 def marker_state(mbs, marker: int):
@@ -162,7 +139,7 @@ def marker_state(mbs, marker: int):
     return q[:3] + arm, r0 @ local_r, qt[:3] + np.cross(omega, arm), omega
 
 
-def build(mbs, marker0: int, marker1: int, p: Params, name: str) -> list[int]:
+def build(mbs, marker0: int, marker1: int, p, name: str) -> list[int]:
     """The massless stroke node and its three linear connectors (contract §2).
 
     Returns the connectors' object numbers [damper (upper -> node), mount (node -> lower),
