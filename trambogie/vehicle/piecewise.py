@@ -81,13 +81,13 @@ def check_table(table: Sequence[Sequence[float]], where: str, key: str,
     if bad.size:
         i = int(bad[0]) + 1
         raise ParameterError(f"{where}: parameter {key!r} deflections must increase strictly: "
-                             f"point {i} ({x[i]!r}) does not lie beyond point {i - 1} "
-                             f"({x[i - 1]!r})")
+                             f"point {i} ({x[i]:g}) does not lie beyond point {i - 1} "
+                             f"({x[i - 1]:g})")
     falling = np.flatnonzero(np.diff(f) < 0)
     if increasing and falling.size:
         i = int(falling[0])
         raise ParameterError(f"{where}: parameter {key!r} force falls between points {i} and "
-                             f"{i + 1} ({f[i]!r} -> {f[i + 1]!r}): a negative stiffness")
+                             f"{i + 1} ({f[i]:g} -> {f[i + 1]:g}): a negative stiffness")
     return x, f
 
 

@@ -74,7 +74,7 @@ class _Methods(common.TableDirections):
                 if x[0] != 0.0 or f[0] != 0.0:
                     raise ParameterError(f"{where}: parameter 'table_{axis}' must start at "
                                          f"[0, 0] (no force at first touch), got "
-                                         f"[{x[0]!r}, {f[0]!r}]")
+                                         f"[{x[0]:g}, {f[0]:g}]")
             elif getattr(self, f"d{axis}") > 0.0 and getattr(self, f"k{axis}") == 0.0:
                 raise ParameterError(f"{where}: parameter 'd{axis}' needs a stop in that "
                                      f"direction ('k{axis}' or 'table_{axis}')")

@@ -36,7 +36,8 @@ coordinates, so (i) Exudyn's computation of consistent initial accelerations
 (``generalizedAlpha.computeInitialAccelerations``) reports a singular system and starts
 from zero accelerations (what a run started from static equilibrium has anyway), and (ii) a
 modal analysis must solve the generalized eigenproblem (λ² M + λ D + K) z = 0 with singular
-M (e.g. ``scipy.linalg.eig(A, B)`` of the first-order form), not invert M.
+M (e.g. ``scipy.linalg.eig(A, B)`` of the first-order form), not invert M.  The node
+numbers are listed in ``mbs.variables["trambogie_massless_nodes"]`` for both.
 """
 
 from __future__ import annotations
@@ -159,6 +160,8 @@ def build(mbs, marker0: int, marker1: int, p, name: str) -> list[int]:
         node = mbs.AddNode(eu.NodeRigidBodyRxyz(
             name=f"{name}.stroke" if name else "", referenceCoordinates=[*position, *angles],
             initialCoordinates=[0.0] * 6, initialVelocities=[*velocity, *rates]))
+        # for the run loop and the modal analysis: coordinates without inertia (see above)
+        mbs.variables.setdefault("trambogie_massless_nodes", []).append(int(node))
         stroke = mbs.AddMarker(eu.MarkerNodeRigid(nodeNumber=node))
         objects.append(mbs.AddObject(eu.RigidBodySpringDamper(
             name=f"{name}.damper" if name else "", markerNumbers=[marker0, stroke],
