@@ -20,6 +20,12 @@ in the same process, in process CPU time (``time.process_time``) and wall time:
 * ``linear + series damper``: the baseline plus a lateral damper with end-mount stiffness
   (three linear connectors and a massless 6-coordinate node).
 
+``--bogie``: the detailed model's curve entry (shortened as in bench_curve_entry.py:
+entry at 0.2 s, 0.8 s simulated, fast preset) as it is, and with its four primary bushings
+built by ``nonlinear_bushing`` from two-point tables of the same stiffness (the same
+physics, so the time series must agree to Newton's tolerance): the CPU ratio of the
+integration (after a warm-up run) and the largest difference of the saved time series.
+
 Per call = (CPU - CPU of the variant it is measured against) / calls, calls =
 user-function calls (residuals plus the Jacobian's numerical differentiation) counted in
 the Python variant of the same force: "linear table (symbolic)" against "linear" is the
@@ -30,7 +36,9 @@ of calling Python instead.
 from __future__ import annotations
 
 import argparse
+import tempfile
 import time
+from pathlib import Path
 
 import exudyn as exu
 import exudyn.utilities as eu
@@ -164,6 +172,61 @@ def variants() -> dict:
     return out
 
 
+SHORT = ["curve_entry_time=0.2", "transient=0.1", "steady_window=0.25", "t_end=0.8"]
+
+
+def primary_as_tables(original):
+    """A ``bushing`` function that builds the primary bushings (names ``primary_...``) as
+    nonlinear bushings with linear two-point tables; the others as before."""
+    def bushing(mbs, marker0, marker1, stiffness, damping, name=""):
+        if not name.startswith("primary"):
+            return original(mbs, marker0, marker1, stiffness, damping, name=name)
+        values = {f"table_{a}": linear_table(float(k))
+                  for a, k in zip(nonlinear_bushing.DIRECTIONS, stiffness, strict=True)}
+        values.update({f"d{a}": float(d)
+                       for a, d in zip(nonlinear_bushing.DIRECTIONS, damping, strict=True)})
+        return nonlinear_bushing.build(mbs, marker0, marker1,
+                                       params(nonlinear_bushing.Params, **values), name)[0]
+    return bushing
+
+
+def bogie_run(tables: bool) -> tuple[float, float, dict]:
+    """(integration CPU s, simulated s, time series) of the shortened curve entry."""
+    import trambogie.bogie.model as model_module
+    from trambogie.resources import shipped_file
+    from trambogie.scenario import load_scenario
+    from trambogie.scenario.runner import run_scenario
+
+    scenario = load_scenario(shipped_file("scenarios", "curve_entry_r25_4ms"), SHORT)
+    clock: list[tuple[float, float]] = []
+    original = model_module.bushing
+    if tables:
+        model_module.bushing = primary_as_tables(original)
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            run_scenario(scenario, Path(tmp) / "run", flush_interval=None,
+                         on_sample=lambda sample: clock.append((time.process_time(),
+                                                                float(sample["t"]))))
+            with np.load(Path(tmp) / "run" / "timeseries.npz") as data:
+                series = {k: data[k] for k in data.files if data[k].dtype.kind == "f"}
+    finally:
+        model_module.bushing = original
+    return clock[-1][0] - clock[0][0], clock[-1][1] - clock[0][1], series
+
+
+def bogie_main() -> None:
+    bogie_run(False)  # warm-up: the compiled kernels load their caches on the first run
+    base_cpu, simulated, base = bogie_run(False)
+    cpu, _, table = bogie_run(True)
+    worst = max((float(np.max(np.abs(table[k] - base[k])) / (np.max(np.abs(base[k])) or 1.0)),
+                 k) for k in base)
+    print(f"curve entry, {simulated:.2f} s simulated (fast preset), integration CPU: "
+          f"linear primaries {base_cpu:.2f} s, nonlinear_bushing primaries (linear tables) "
+          f"{cpu:.2f} s, ratio {cpu / base_cpu:.3f}")
+    print(f"largest difference of the {len(base)} time series, relative to the series' "
+          f"largest value: {worst[0]:.2e} ({worst[1]})")
+
+
 # (variant, the variant its per-call cost is measured against, the counted variant)
 PER_CALL = {
     "linear table (symbolic)": ("linear", "linear table (Python)"),
@@ -178,7 +241,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bodies", type=int, default=20)
     ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--bogie", action="store_true",
+                    help="the detailed model's curve entry with nonlinear_bushing primaries")
     args = ap.parse_args()
+    if args.bogie:
+        bogie_main()
+        return
     results = {}
     for name, (add, counter) in variants().items():
         cpu, wall, stats = run(args.bodies, args.steps, add)
