@@ -14,7 +14,7 @@ is the closed form
     K(iω) = k_p + k_s c iω / (k_s + c iω),   |K| and loss angle arg K,
 
 a spring k_p at ω → 0 (the damper does not carry a static load) and k_p + k_s at ω → ∞;
-the loss angle is largest at ω = k_s / c · sqrt(1 + k_s / k_p).  Directions without a
+the loss angle is largest at ω = (k_s / c) sqrt(k_p / (k_p + k_s)).  Directions without a
 damper (c_i = 0) may still carry a parallel spring k_p,i.
 
 Implementation: the stroke is the relative motion of one *massless* Exudyn rigid node
