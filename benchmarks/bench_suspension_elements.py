@@ -214,15 +214,21 @@ def bogie_run(tables: bool) -> tuple[float, float, dict]:
     return clock[-1][0] - clock[0][0], clock[-1][1] - clock[0][1], series
 
 
-def bogie_main() -> None:
+def bogie_main(repeat: int) -> None:
     bogie_run(False)  # warm-up: the compiled kernels load their caches on the first run
-    base_cpu, simulated, base = bogie_run(False)
-    cpu, _, table = bogie_run(True)
+    base_cpu, cpu = [], []
+    for _ in range(repeat):  # alternating, best of each: the machine's load varies
+        c, simulated, base = bogie_run(False)
+        base_cpu.append(c)
+        c, _, table = bogie_run(True)
+        cpu.append(c)
     worst = max((float(np.max(np.abs(table[k] - base[k])) / (np.max(np.abs(base[k])) or 1.0)),
                  k) for k in base)
-    print(f"curve entry, {simulated:.2f} s simulated (fast preset), integration CPU: "
-          f"linear primaries {base_cpu:.2f} s, nonlinear_bushing primaries (linear tables) "
-          f"{cpu:.2f} s, ratio {cpu / base_cpu:.3f}")
+    print(f"curve entry, {simulated:.2f} s simulated (fast preset), integration CPU (best of "
+          f"{repeat}): linear primaries {min(base_cpu):.2f} s, nonlinear_bushing primaries "
+          f"(linear tables) {min(cpu):.2f} s, ratio {min(cpu) / min(base_cpu):.3f}")
+    print(f"  all runs: linear {', '.join(f'{c:.2f}' for c in base_cpu)}; tables "
+          f"{', '.join(f'{c:.2f}' for c in cpu)}")
     print(f"largest difference of the {len(base)} time series, relative to the series' "
           f"largest value: {worst[0]:.2e} ({worst[1]})")
 
@@ -243,9 +249,10 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--bogie", action="store_true",
                     help="the detailed model's curve entry with nonlinear_bushing primaries")
+    ap.add_argument("--repeat", type=int, default=3, help="--bogie: runs of each variant")
     args = ap.parse_args()
     if args.bogie:
-        bogie_main()
+        bogie_main(args.repeat)
         return
     results = {}
     for name, (add, counter) in variants().items():
