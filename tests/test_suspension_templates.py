@@ -394,3 +394,25 @@ def test_bad_input_names_template_and_key(module, values, words):
         assert module.TYPE in message
     for word in words:
         assert word in message
+
+
+@pytest.mark.parametrize("module", [nonlinear_bushing, spring_damper_series, bump_stop])
+def test_template_contract(module):
+    """Contract §2 of issue 12: KIND, TYPE = the file's name, build, and a frozen keyword-only
+    Params whose every field carries a section, a unit and a meaning (what
+    --list-parameters shows) and has a default (a direction may be left out)."""
+    import dataclasses
+    import inspect
+
+    from trambogie.params import describe
+
+    assert module.KIND == "suspension"
+    assert module.TYPE == module.__name__.rsplit(".", 1)[1]
+    assert list(inspect.signature(module.build).parameters) == [
+        "mbs", "marker0", "marker1", "p", "name"]
+    assert dataclasses.is_dataclass(module.Params)
+    assert module.Params.__dataclass_params__.frozen
+    for row in describe(module.Params):
+        assert row["section"] == "suspension" and row["unit"] and row["doc"], row
+    for f in dataclasses.fields(module.Params):
+        assert f.kw_only and f.default is not dataclasses.MISSING, f.name
