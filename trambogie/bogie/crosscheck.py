@@ -171,8 +171,8 @@ def damping_elements(model) -> list[str]:
     """Names of the velocity-dependent elements of the budget (contacts, bushings)."""
     names = [f"contact_{w}" for w in model.h.wheels]
     names += [f"layer_{w}" for w in model.h.wheels]
-    names += [f"primary_{a}_{s:+.0f}" for a in ("leading", "trailing") for s in (1.0, -1.0)]
-    return names + ["secondary", "traction"]
+    names += [f"primary_{a}_{s:+.0f}" for a in model.axle_names for s in (1.0, -1.0)]
+    return names + [f"secondary_{b.name}" for b in model.vehicle.bogies] + ["traction"]
 
 
 MASS_FACTOR = 2.0  # candidates of a label: 1/m at least the largest's over this factor

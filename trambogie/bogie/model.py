@@ -57,44 +57,19 @@ import gc
 import re
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import exudyn as exu
-import exudyn.utilities as eu
 import numpy as np
 
-from trambogie.bogie.axlebridge import NODE_ROTATION, Axlebridge, build_axlebridge
-from trambogie.bogie.bodies import (
-    IDENTITY,
-    RXYZ,
-    WHEEL_FRAME,
-    body_marker,
-    node_frame,
-    node_marker,
-    rigid_body,
-    rotation_rates,
-)
-from trambogie.bogie.axle_kernel import FloatingFrameAxle
-from trambogie.bogie.compiled_forces import CompiledForces
+from trambogie.bogie.assembly import Assembly, Handles, body_nodes, build_traction
+from trambogie.bogie.bodies import IDENTITY, rotation_rates
 from trambogie.bogie.contact_kernel import D_ACTIVE, D_PZ, W_Z
-from trambogie.bogie.contact_force import (
-    CONTACT_SLOTS,
-    RimContacts,
-    WheelContact,
-    WheelSample,
-    wheel_sample,
-)
+from trambogie.bogie.contact_force import CONTACT_SLOTS, WheelSample, wheel_sample
 from trambogie.bogie.params import GRAVITY, BogieParams, ContactSettings
 from trambogie.bogie.sampling import StateSampler
 from trambogie.bogie.solver import INTEGRATORS, SolverSettings
-from trambogie.bogie.suspension import bushing
-from trambogie.bogie.wheel import Wheel, build_wheel
 from trambogie.params import ParameterError
-
-AXLES = ("leading", "trailing")
-SIDES = ("left", "right")
-WHEEL_NAMES = tuple(f"{a}_{s}" for a in AXLES for s in SIDES)
-TRACTION_MASS = 100.0  # kg; any value: all six coordinates are prescribed
+from trambogie.vehicle.description import Vehicle
 # x, y, yaw follow the centre line; z, roll, pitch 0 (all six on a canted or graded track)
 TRACTION_PATH_COORDINATES = (0, 1, 5)
 # The second Tait-Bryan angle of the rim contact connectors and of the axle nodes equals the
@@ -133,17 +108,7 @@ class FlangeClimb(StopRun):
     status = "flange_climb"
 
 
-@dataclass
-class _Handles:
-    traction_node: int = -1
-    carbody: int = -1
-    frame: int = -1
-    axles: dict[str, Axlebridge] = field(default_factory=dict)
-    wheels: dict[str, Wheel] = field(default_factory=dict)
-    contacts: dict[str, WheelContact] = field(default_factory=dict)
-    rims: RimContacts | None = None
-    compiled: CompiledForces | None = None
-    rim_object: int = -1  # the compiled forces' ObjectGenericODE2
+_Handles = Handles  # the name the modules reading ``model.h`` knew
 
 
 class BogieModel:
@@ -151,7 +116,9 @@ class BogieModel:
 
     Parameters
     ----------
-    params : bogie parameter set.
+    params : the vehicle (:class:`~trambogie.vehicle.description.Vehicle`, from a model
+        file: :func:`trambogie.vehicle.load_vehicle`), or a flat bogie parameter set
+        (:class:`~.params.BogieParams`: the classic two-axle bogie, translated).
     track : :class:`trambogie.track.Track`.
     speed : forward speed of the traction body [m/s] (> 0).
     contact : contact settings (friction law, method).
@@ -170,7 +137,7 @@ class BogieModel:
         :meth:`run`; they may raise :class:`StopRun` (e.g. :class:`FlangeClimb`).
     """
 
-    def __init__(self, params: BogieParams, track, speed: float, contact: ContactSettings,
+    def __init__(self, params: Vehicle | BogieParams, track, speed: float, contact: ContactSettings,
                  step_size: float | None = None, integrator: str = "generalized_alpha",
                  spectral_radius: float = 0.8, derailment_lift_threshold: float = 0.01,
                  initial_track_s: float | None = None, profiles=None,
@@ -186,13 +153,17 @@ class BogieModel:
         self._check_inputs(speed, solver.step_size, solver.integrator, solver.spectral_radius,
                            derailment_lift_threshold)
         self.solver = solver
+        if isinstance(params, BogieParams):
+            from trambogie.vehicle.flat import from_flat
+            params = from_flat(params)
+        self.vehicle = params
         self.params, self.track, self.speed, self.contact = params, track, speed, contact
         self.step_size, self.integrator = solver.step_size, solver.integrator
         self.spectral_radius = solver.spectral_radius
         self.derailment_lift_threshold = derailment_lift_threshold
-        s0 = (0.5 * params.wheelbase + params.wheel_radius if initial_track_s is None
+        s0 = (params.rear_extent + params.wheel_radius if initial_track_s is None
               else initial_track_s)
-        if abs(track.curvature(s0 + 0.5 * params.wheelbase)) > 0 or abs(track.heading(s0)) > 0:
+        if abs(track.curvature(s0 + params.front_extent)) > 0 or abs(track.heading(s0)) > 0:
             raise ParameterError(f"model: the bogie must start on the initial straight; "
                                  f"initial_track_s = {s0} m is in the curve")
         self.initial_track_s = s0
@@ -203,9 +174,10 @@ class BogieModel:
         self.static_rim_height: dict[str, float] = {}
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
-        self.h = _Handles()
+        self.h = Handles()
         self._spin_locks: list[int] = []
         self._frames: dict[int, np.ndarray] = {}  # node frame in vehicle axes (wheels)
+        self._body_nodes: dict[str, int] | None = None
         self._sampler: StateSampler | None = None
         self._rim_height: dict[str, tuple[int, float]] | None = None
         self._build()
@@ -230,49 +202,44 @@ class BogieModel:
                                  "must be > 0")
 
     @property
-    def body_names(self) -> list[str]:
-        names = ["carbody", "frame"] + [f"axle_{a}" for a in AXLES]
-        names += [f"hub_{w}" for w in WHEEL_NAMES] + [f"rim_{w}" for w in WHEEL_NAMES]
-        return names
+    def axle_names(self) -> tuple[str, ...]:
+        """Axles in running order over the whole vehicle (contract §1: ``bogie1.axle1``, ...)."""
+        return self.vehicle.axle_names
 
     @property
     def wheel_names(self) -> list[str]:
-        return list(WHEEL_NAMES)
+        """Wheels per axle in running order, left then right (``bogie1.axle1.left``, ...)."""
+        return list(self.vehicle.wheel_names)
+
+    @property
+    def body_names(self) -> list[str]:
+        """Bodies with a pose in the samples (``body.<name>.position``), in sample order."""
+        return list(self.body_nodes())
+
+    def body_nodes(self) -> dict[str, int]:
+        """{body name: Exudyn node} (:func:`~.assembly.body_nodes`)."""
+        if self._body_nodes is None:
+            self._body_nodes = body_nodes(self)
+        return self._body_nodes
+
+    @property
+    def inner_leading_wheel(self) -> str:
+        """The leading axle's wheel on the curve's inner side (left in a left curve)."""
+        return f"{self.axle_names[0]}.{self.track.inner_side}"
+
+    @property
+    def outer_leading_wheel(self) -> str:
+        return f"{self.axle_names[0]}.{self.track.outer_side}"
 
     def _build(self) -> None:
-        p, mbs, v = self.params, self.mbs, self.speed
-        s0 = self.initial_track_s
+        """The system from the vehicle (:class:`~.assembly.Assembly`)."""
+        mbs, s0 = self.mbs, self.initial_track_s
         self.ground = mbs.CreateGround()
         self._build_traction(s0)
-        h = self.h
-        h.carbody = rigid_body(mbs, p.carbody_mass, tuple(p.carbody_inertia),
-                               (s0, 0.0, p.carbody_cg_height), (v, 0.0, 0.0), node_type=RXYZ)
-        bushing(mbs, node_marker(mbs, h.traction_node), body_marker(mbs, h.carbody),
-                p.traction_stiffness, p.traction_damping, name="traction")
-        h.frame = rigid_body(mbs, p.frame_mass, tuple(p.frame_inertia),
-                             (s0, 0.0, p.frame_cg_height), (v, 0.0, 0.0), node_type=RXYZ)
-        bushing(mbs, body_marker(mbs, h.carbody, (0.0, 0.0, p.secondary_height
-                                                  - p.carbody_cg_height)),
-                body_marker(mbs, h.frame, (0.0, 0.0, p.secondary_height - p.frame_cg_height)),
-                p.secondary_stiffness, p.secondary_damping, name="secondary")
-        for axle, sign in zip(AXLES, (1.0, -1.0), strict=True):
-            self._build_axle(axle, s0 + sign * 0.5 * p.wheelbase, sign)
-        self._build_contacts()
-
-    def _build_contacts(self) -> None:
-        """The compiled forces (one ObjectGenericODE2): the four rims' contact and the
-        floating-frame axles' elasticity, if any."""
-        mbs, h = self.mbs, self.h
-        nodes = [h.wheels[name].rim_node for name in h.contacts]
-        reference = np.array([mbs.GetNode(n)["referenceCoordinates"] for n in nodes])
-        h.rims = RimContacts(list(h.contacts.values()), reference)
-        providers = [(h.rims, nodes)]
-        elastic = [beam for beam in h.axles.values() if beam.elastic is not None]
-        if elastic:
-            providers.append((FloatingFrameAxle.combine([b.elastic for b in elastic]),
-                              [n for b in elastic for n in b.line]))
-        h.compiled = CompiledForces(providers)
-        h.rim_object = h.compiled.add_to(mbs, "contact")
+        assembly = Assembly(mbs, self.vehicle, s0, self.speed, self.solver.axle_mesh,
+                            self.solver.axle_model, self.track, self.contact, self.profiles,
+                            h=self.h, spin_locks=self._spin_locks, frames=self._frames)
+        assembly.carbodies_and_bogies(self.h.traction_node)
 
     def _build_traction(self, s0: float) -> None:
         """Traction body with all six coordinates prescribed along the centre line.
@@ -282,21 +249,9 @@ class BogieModel:
         after a step reduction), not by offset user functions: those cost three Python calls
         per residual evaluation, the pre-step function three parameter writes per step.
         """
-        mbs, p = self.mbs, self.params
-        ref = [s0, 0.0, p.carbody_cg_height, 0.0, 0.0, 0.0]
-        node = mbs.AddNode(eu.NodeRigidBodyRxyz(referenceCoordinates=ref,
-                                                initialVelocities=[self.speed, 0, 0, 0, 0, 0]))
-        mbs.AddObject(eu.ObjectRigidBody(nodeNumber=node, mass=TRACTION_MASS,
-                                         inertia=[TRACTION_MASS] * 3 + [0.0] * 3))
-        ground_node = mbs.AddNode(eu.NodePointGround())
-        g_marker = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
-        self._traction_constraints = []
         path = range(6) if self._canted else TRACTION_PATH_COORDINATES
-        for coord in range(6):
-            marker = mbs.AddMarker(eu.MarkerNodeCoordinate(nodeNumber=node, coordinate=coord))
-            obj = mbs.AddObject(eu.CoordinateConstraint(markerNumbers=[g_marker, marker]))
-            if coord in path:
-                self._traction_constraints.append(obj)
+        node, self._traction_constraints = build_traction(
+            self.mbs, (s0, 0.0, self.params.carbody_cg_height), self.speed, path)
         self.h.traction_node = node
         self._set_traction(0.0)
 
@@ -328,39 +283,6 @@ class BogieModel:
         b = float(np.arcsin(np.clip(rot[0, 2], -1.0, 1.0)))
         c = float(np.arctan2(-rot[0, 1], rot[0, 0]))
         return pos[0] - self.initial_track_s, pos[1], pos[2] - h, a, b, c
-
-    def _build_axle(self, axle: str, x: float, sign: float) -> None:
-        """Axlebridge at longitudinal position ``x`` with its primaries and two wheels."""
-        p, mbs, v, h = self.params, self.mbs, self.speed, self.h
-        beam = build_axlebridge(mbs, p, (x, 0.0, p.wheel_radius), v, mesh=self.solver.axle_mesh,
-                                model=self.solver.axle_model)
-        h.axles[axle] = beam
-        rel_x = sign * 0.5 * p.wheelbase
-        for side_sign in (1.0, -1.0):
-            node = beam.node_at(side_sign * p.primary_offset)
-            y = float(beam.node_y[beam.nodes.index(node)])
-            bushing(mbs, body_marker(mbs, h.frame, (rel_x, y, beam.node_z - p.frame_cg_height)),
-                    node_marker(mbs, node, NODE_ROTATION.T),
-                    p.primary_stiffness, p.primary_damping, name=f"primary_{axle}_{side_sign:+.0f}")
-        half = 0.5 * p.wheel_spacing
-        for side, end in zip(SIDES, (beam.ends[1], beam.ends[0]), strict=True):
-            name = f"{axle}_{side}"
-            y = half if side == "left" else -half
-            wheel = build_wheel(mbs, p, name, end, (x, y, p.wheel_radius), v,
-                                end_rotation=beam.end_rotation)
-            h.wheels[name] = wheel
-            for node in (wheel.hub_node, wheel.rim_node):
-                self._frames[node] = node_frame(mbs, node)
-            # statics only: the free spin of the hub is undetermined without creep forces
-            self._spin_locks.append(mbs.AddObject(eu.RigidBodySpringDamper(
-                name=f"spin_lock_{name}",
-                markerNumbers=[node_marker(mbs, end, beam.end_rotation.T @ WHEEL_FRAME),
-                               body_marker(mbs, wheel.hub, rotation=WHEEL_FRAME)],
-                stiffness=np.diag([0, 0, 0, 0, 0, 1e6]), damping=np.zeros((6, 6)),
-                activeConnector=False)))
-            pair = (self.profiles.get(side) if isinstance(self.profiles, dict)
-                    else self.profiles)
-            h.contacts[name] = WheelContact(name, side, self.track, p, self.contact, pair)
 
     # ---- solver settings ------------------------------------------------------------------
     def _settings(self, t_end: float) -> exu.SimulationSettings:
@@ -726,5 +648,4 @@ def _first_line(exc: BaseException) -> str:
 
 
 __all__ = ["BogieModel", "StopRun", "SolverDiverged", "Derailed", "NonFinite", "FlangeClimb",
-           "WHEEL_NAMES",
            "CONTACT_SLOTS", "GRAVITY", "IDENTITY"]

@@ -104,7 +104,7 @@ class Linearisation:
         M, K, D, N = self._matrices()
         self.M, self.K, self.D = M, K, D
         self.basis = N.T if N.shape[0] == M.shape[0] else N  # (n_full, m)
-        self.inner = f"leading_{model.track.inner_side}"
+        self.inner = model.inner_leading_wheel
         wheel = model.h.wheels[self.inner]
         centre = model._node_pose(wheel.rim_node)[0]
         _, _, psi = model.track.project(float(centre[0]), float(centre[1]))

@@ -37,8 +37,95 @@ def _check_vector(source: str, name: str, values: tuple[float, ...], positive: b
             raise ParameterError(f"{source}: parameter {name!r} entry {i} = {v!r} must be {need}")
 
 
+class AxleQuantities:
+    """Quantities derived from an axlebridge's keys (the flat names of :class:`BogieParams`,
+    which :mod:`.axlebridge` reads): mixed into :class:`BogieParams` and :class:`AxleView`."""
+
+    @property
+    def crossbeam_length(self) -> float:
+        """Length of the crossbeam between the legs (the whole axle if straight) [m]."""
+        return self.wheel_spacing - 2.0 * self.leg_inset
+
+    @property
+    def crossbeam_mass_per_length_used(self) -> float:
+        """ρ A of the crossbeam [kg/m] (the solid circle unless given)."""
+        return (self.crossbeam_mass_per_length
+                or self.axle_density * math.pi * self.axle_diameter**2 / 4)
+
+    @property
+    def leg_mass_per_length_used(self) -> float:
+        """ρ A of a leg and stub axle [kg/m] (the crossbeam's unless given)."""
+        return self.leg_mass_per_length or self.crossbeam_mass_per_length_used
+
+    @property
+    def axle_mass(self) -> float:
+        """Mass of one axlebridge [kg]: crossbeam, two legs of the drop's length and two stub
+        axles of ``leg_inset``."""
+        legs = 2.0 * (self.axle_drop + self.leg_inset) * self.leg_mass_per_length_used
+        return self.crossbeam_mass_per_length_used * self.crossbeam_length + legs
+
+
 @dataclass(frozen=True, kw_only=True)
-class BogieParams:
+class AxleView(AxleQuantities):
+    """One axle of a vehicle in the names :mod:`.axlebridge`, :mod:`.wheel` and the contact
+    read (the flat names of :class:`BogieParams`): its axlebridge's section and geometry,
+    the wheelset's wheel spacing, the primary springs' lateral offset, the wheels' radius
+    and the vehicle's EI factor.  Made by :mod:`trambogie.vehicle` from an axle's blocks."""
+
+    axle_elements: int
+    axle_youngs_modulus: float
+    axle_poisson_ratio: float
+    axle_density: float
+    axle_diameter: float
+    axle_shear_factor: float
+    axle_bending_stiffness: float
+    axle_stiffness_scale: float
+    axle_drop: float
+    axle_damping_time: float
+    leg_inset: float
+    crossbeam_bending_stiffness: tuple[float, ...]
+    crossbeam_mass_per_length: float
+    leg_bending_stiffness: tuple[float, ...]
+    leg_mass_per_length: float
+    wheel_spacing: float
+    primary_offset: float
+    wheel_radius: float
+
+
+def validate_axle(p, source: str) -> None:
+    """Checks across one axle's keys (``p``: :class:`BogieParams` or :class:`AxleView`):
+    primaries inside the axle, wheel radius, portal legs above the rail and outside the
+    primaries, the portal keys only on a portal."""
+    if p.axle_elements < 2 or p.axle_elements > 40:
+        raise ParameterError(f"{source}: parameter 'axle_elements' = {p.axle_elements} "
+                             "must be in 2..40")
+    if not 0 < p.primary_offset < 0.5 * p.wheel_spacing:
+        raise ParameterError(f"{source}: parameter 'primary_offset' = {p.primary_offset} m "
+                             f"must lie inside the axle (0, {0.5 * p.wheel_spacing}) m")
+    if not 0.2 <= p.wheel_radius <= 0.6:
+        raise ParameterError(f"{source}: parameter 'wheel_radius' = {p.wheel_radius} m "
+                             "is outside 0.2..0.6 m")
+    if not p.axle_drop < p.wheel_radius - 0.05:
+        raise ParameterError(f"{source}: parameter 'axle_drop' = {p.axle_drop} m must "
+                             f"leave 50 mm above the rail (< {p.wheel_radius - 0.05} m)")
+    for name in ("crossbeam_bending_stiffness", "leg_bending_stiffness"):
+        vals = getattr(p, name)
+        if vals and (len(vals) != 2 or not all(math.isfinite(v) and v > 0 for v in vals)):
+            raise ParameterError(f"{source}: parameter {name!r} must be empty or 2 positive "
+                                 "values [about x, about the other axis] N m^2")
+    if p.axle_drop == 0.0 and (p.leg_inset > 0 or p.leg_bending_stiffness
+                               or p.leg_mass_per_length > 0):
+        raise ParameterError(f"{source}: parameters 'leg_inset', 'leg_bending_stiffness' and "
+                             "'leg_mass_per_length' need a portal axlebridge (axle_drop > 0)")
+    if not p.leg_inset < 0.5 * p.wheel_spacing - p.primary_offset + 1e-12:
+        raise ParameterError(
+            f"{source}: parameter 'leg_inset' = {p.leg_inset} m puts the legs inside the "
+            f"primary springs (primary_offset {p.primary_offset} m); at most "
+            f"{0.5 * p.wheel_spacing - p.primary_offset:.6g} m")
+
+
+@dataclass(frozen=True, kw_only=True)
+class BogieParams(AxleQuantities):
     # ---- geometry -------------------------------------------------------------------
     wheel_radius: float = param("geometry", "m", "nominal rolling radius of the wheels", "positive")
     wheel_spacing: float = param(
@@ -129,9 +216,6 @@ class BogieParams:
         "wheel", "N s/m, N m s/rad", "resilient layer damping (same order)")
 
     def validate(self, source: str) -> None:
-        if self.axle_elements < 2 or self.axle_elements > 40:
-            raise ParameterError(f"{source}: parameter 'axle_elements' = {self.axle_elements} "
-                                 "must be in 2..40")
         for name in ("carbody_inertia", "frame_inertia"):
             vals = getattr(self, name)
             if len(vals) != 3 or min(vals) <= 0:
@@ -149,65 +233,18 @@ class BogieParams:
             if min(stiff[:3]) <= 0:
                 raise ParameterError(f"{source}: parameter '{name}_stiffness' translational "
                                      "entries must be > 0")
-        if not 0 < self.primary_offset < 0.5 * self.wheel_spacing:
-            raise ParameterError(f"{source}: parameter 'primary_offset' = {self.primary_offset} m "
-                                 f"must lie inside the axle (0, {0.5 * self.wheel_spacing}) m")
-        if not 0.2 <= self.wheel_radius <= 0.6:
-            raise ParameterError(f"{source}: parameter 'wheel_radius' = {self.wheel_radius} m "
-                                 "is outside 0.2..0.6 m")
-        if not self.axle_drop < self.wheel_radius - 0.05:
-            raise ParameterError(f"{source}: parameter 'axle_drop' = {self.axle_drop} m must "
-                                 f"leave 50 mm above the rail (< {self.wheel_radius - 0.05} m)")
-        self._validate_portal(source)
+        validate_axle(self, source)
         if self.wheelbase < 2.0 * self.wheel_radius:
             raise ParameterError(f"{source}: parameter 'wheelbase' = {self.wheelbase} m is "
                                  "smaller than a wheel diameter")
 
     def _validate_portal(self, source: str) -> None:
-        """The portal keys: two positive EI each, legs only on a portal, primaries on the
-        crossbeam, and cA_scale not combined with the raw EI factor it solves for."""
-        for name in ("crossbeam_bending_stiffness", "leg_bending_stiffness"):
-            vals = getattr(self, name)
-            if vals and (len(vals) != 2 or not all(math.isfinite(v) and v > 0 for v in vals)):
-                raise ParameterError(f"{source}: parameter {name!r} must be empty or 2 positive "
-                                     "values [about x, about the other axis] N m^2")
-        if self.axle_drop == 0.0 and (self.leg_inset > 0 or self.leg_bending_stiffness
-                                      or self.leg_mass_per_length > 0):
-            raise ParameterError(f"{source}: parameters 'leg_inset', 'leg_bending_stiffness' and "
-                                 "'leg_mass_per_length' need a portal axlebridge (axle_drop > 0)")
-        if not self.leg_inset < 0.5 * self.wheel_spacing - self.primary_offset + 1e-12:
-            raise ParameterError(
-                f"{source}: parameter 'leg_inset' = {self.leg_inset} m puts the legs inside the "
-                f"primary springs (primary_offset {self.primary_offset} m); at most "
-                f"{0.5 * self.wheel_spacing - self.primary_offset:.6g} m")
+        """cA_scale not combined with the raw EI factor it solves for."""
         if self.cA_scale != 1.0 and self.axle_stiffness_scale != 1.0:
             raise ParameterError(f"{source}: give 'cA_scale' (solved for the section scale) or "
                                  "'axle_stiffness_scale' (the raw EI factor), not both")
 
     # ---- derived quantities -------------------------------------------------------------
-    @property
-    def crossbeam_length(self) -> float:
-        """Length of the crossbeam between the legs (the whole axle if straight) [m]."""
-        return self.wheel_spacing - 2.0 * self.leg_inset
-
-    @property
-    def crossbeam_mass_per_length_used(self) -> float:
-        """ρ A of the crossbeam [kg/m] (the solid circle unless given)."""
-        return (self.crossbeam_mass_per_length
-                or self.axle_density * math.pi * self.axle_diameter**2 / 4)
-
-    @property
-    def leg_mass_per_length_used(self) -> float:
-        """ρ A of a leg and stub axle [kg/m] (the crossbeam's unless given)."""
-        return self.leg_mass_per_length or self.crossbeam_mass_per_length_used
-
-    @property
-    def axle_mass(self) -> float:
-        """Mass of one axlebridge [kg]: crossbeam, two legs of the drop's length and two stub
-        axles of ``leg_inset``."""
-        legs = 2.0 * (self.axle_drop + self.leg_inset) * self.leg_mass_per_length_used
-        return self.crossbeam_mass_per_length_used * self.crossbeam_length + legs
-
     @property
     def wheelset_mass(self) -> float:
         """Axlebridge + two hubs + two rims [kg]."""

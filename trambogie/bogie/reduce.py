@@ -100,7 +100,7 @@ def creep_damping(model, wheel: str) -> float:
 def operating_point(model) -> OperatingPoint:
     """The steady state the model is linearised about (module docstring, step 5)."""
     track = model.track
-    inner, outer = (f"leading_{track.inner_side}", f"leading_{track.outer_side}")
+    inner, outer = model.inner_leading_wheel, model.outer_leading_wheel
     samples = model.wheel_samples()
     s_in, s_out = samples[inner], samples[outer]
     if not s_in.active[0]:

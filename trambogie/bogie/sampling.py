@@ -85,13 +85,11 @@ class StateSampler:
         from trambogie.bogie.axlebridge import NODE_ROTATION
 
         mbs, h = model.mbs, model.h
-        bodies = {"carbody": model._body_node(h.carbody), "frame": model._body_node(h.frame)}
-        for a, beam in h.axles.items():
-            bodies[f"axle_{a}"] = beam.nodes[len(beam.nodes) // 2]
-        for w, wheel in h.wheels.items():
-            bodies[f"hub_{w}"] = wheel.hub_node
-            bodies[f"rim_{w}"] = wheel.rim_node
+        bodies = model.body_nodes()
         self.body_names = list(bodies)
+        # the same objects as in ``bodies``: Exudyn's NodeIndex neither hashes nor compares
+        # by its value ("in" finds these by identity)
+        rigid = [bodies[n] for n in (*h.carbodies, *(f"{b}.frame" for b in h.frames))]
         nodes = list(bodies.values())
         self._line: dict[str, slice] = {}
         self._cross: dict[str, np.ndarray] = {}
@@ -109,8 +107,7 @@ class StateSampler:
         for node in nodes:
             if node in model._frames:
                 frames.append(model._frames[node])
-            elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in (
-                    bodies["carbody"], bodies["frame"]):
+            elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in rigid:
                 frames.append(NODE_ROTATION)  # beam nodes
             else:
                 frames.append(np.eye(3))
@@ -128,7 +125,7 @@ class StateSampler:
                                          for w in h.contacts], dtype=float)
         self.last_detail = np.zeros((len(h.contacts), K_SLOTS, ck.N_DETAIL))
         self._wheels = list(h.contacts)
-        self._inner = self._wheels.index(f"leading_{model.track.inner_side}")
+        self._inner = self._wheels.index(model.inner_leading_wheel)
         self._seg = model.track.segment_table
         self._model = model
         # the sample's keys, made once (docs/results-format.md)

@@ -9,21 +9,24 @@ A scenario file (``trambogie/data/scenarios/*.toml``) holds two typed parameter 
   see :mod:`trambogie.bogie.params`);
 - every other key is a :class:`ScenarioParams` field.
 
-It names the model parameter file of the detailed bogie model (``BogieParams`` in
-:mod:`trambogie.bogie.params`).  ``--set NAME=VALUE`` overrides are routed to whichever of
-the three sets (scenario, contact, model) has the key, bare ``NAME`` or qualified
-``table.NAME``; a key in none of them, or a bare key in more than one, is an error.
+It names the model file of the detailed model (a vehicle, ``format =
+"trambogie-vehicle/1"``: :mod:`trambogie.vehicle`, docs/model-format.md).  ``--set
+NAME=VALUE`` overrides are routed to whichever of the three sets (scenario, contact, model)
+has the key: for the scenario and contact bare ``NAME`` or qualified ``table.NAME``, for the
+model a full dotted path (``bogie1.axle1.wheel.hub_mass``) or a suffix naming one key in
+every instance it matches (``hub_mass``); a key in none of them, or a bare key in more than
+one, is an error.
 
 Timing of the curve entry
 -------------------------
 "Curve entry at 3 s" means: the **leading axle** reaches the start of the curve
 (:attr:`trambogie.track.Track.curve_entry`, where the curvature departs from zero) at
-``curve_entry_time``.  The traction body (above the bogie centre) starts at arc length
-``initial_track_s = wheelbase/2 + wheel_radius`` (:func:`initial_track_s`: the trailing
-wheels one wheel radius past the start of the track) and runs at constant ``speed``; the
-leading axle starts half a wheelbase ahead of it, at ``wheelbase + wheel_radius``
-(:func:`leading_axle_start`).  The straight is therefore
-``straight_length = speed * curve_entry_time + wheelbase + wheel_radius`` long.  It is
+``curve_entry_time``.  The traction body (at the car body's centre) starts at arc length
+``initial_track_s = rear_extent + wheel_radius`` (:func:`initial_track_s`: the last axle's
+wheels one wheel radius past the start of the track; rear_extent = wheelbase/2 for one
+bogie under the car body's centre) and runs at constant ``speed``; the leading axle starts
+``front_extent`` (wheelbase/2) ahead of it (:func:`leading_axle_start`).  The straight is
+therefore ``straight_length = speed * curve_entry_time + leading_axle_start`` long.  It is
 derived, not set, so that ``--set speed=...`` or a different wheelbase keeps the entry at
 the stated time.
 
@@ -59,7 +62,6 @@ from trambogie import resources
 from trambogie.params import (
     ParameterError,
     build,
-    load,
     param,
     parse_override,
     read_toml,
@@ -343,7 +345,8 @@ class Scenario:
     settings : the validated scenario parameters (overrides applied).
     contact : the validated ``ContactSettings`` of the ``[contact]`` table.
     model_path : resolved model parameter file.
-    model : the validated model parameters (``BogieParams``, overrides applied).
+    model : the validated vehicle (:class:`~trambogie.vehicle.description.Vehicle`,
+        overrides applied).
     overrides : the ``--set`` strings applied, in order.
     """
 
@@ -429,7 +432,7 @@ class Scenario:
         """Arc lengths [m] from the trailing axle's start to the leading axle's position at
         t_end: the stretch every wheel sees."""
         s = self.settings
-        return (self.leading_axle_start - float(self.model.wheelbase),
+        return (self.initial_track_s - float(self.model.rear_extent),
                 self.leading_axle_start + s.speed * s.t_end)
 
     def _irregularities(self, track: Track):
@@ -526,7 +529,12 @@ class Scenario:
 
 
 def tables_of(obj: Any) -> dict[str, Any]:
-    """Nested {table: {key: value}} of a parameter set (top-level keys stay at the top)."""
+    """Nested {table: {key: value}} of a parameter set (top-level keys stay at the top); a
+    vehicle's nested tables (:func:`trambogie.vehicle.toml.vehicle_tables`)."""
+    from trambogie.vehicle.description import Vehicle
+    if isinstance(obj, Vehicle):
+        from trambogie.vehicle.toml import vehicle_tables
+        return vehicle_tables(obj)
     out: dict[str, Any] = {}
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)
@@ -552,17 +560,19 @@ def bogie_module(name: str):
         raise
 
 
-def initial_track_s(model_params: Any) -> float:
-    """Arc length [m] of the traction body (bogie centre) at t = 0: wheelbase/2 + wheel radius.
+def initial_track_s(vehicle: Any) -> float:
+    """Arc length [m] of the traction body (the car body's centre) at t = 0: the last axle's
+    distance behind it plus a wheel radius (wheelbase/2 + wheel radius for one bogie).
 
-    The trailing wheels then start one wheel radius past the start of the track.
+    The last axle's wheels then start one wheel radius past the start of the track.
     """
-    return 0.5 * float(model_params.wheelbase) + float(model_params.wheel_radius)
+    return float(vehicle.rear_extent) + float(vehicle.wheel_radius)
 
 
-def leading_axle_start(model_params: Any) -> float:
-    """Arc length [m] of the leading axle at t = 0, half a wheelbase ahead of the bogie centre."""
-    return initial_track_s(model_params) + 0.5 * float(model_params.wheelbase)
+def leading_axle_start(vehicle: Any) -> float:
+    """Arc length [m] of the leading axle at t = 0 (``front_extent`` ahead of the traction
+    body)."""
+    return initial_track_s(vehicle) + float(vehicle.front_extent)
 
 
 def _knows(cls: type, name: str) -> bool:
@@ -682,9 +692,8 @@ def _load_scenario(path: str | Path, overrides: tuple[str, ...]) -> Scenario:
         raise ParameterError(f"{path}: is a directory, expected a scenario file (.toml)")
     data, source = _read_scenario_data(path, ())
     bogie = bogie_module("params")
-    targets = {"scenario": ScenarioParams, "contact": bogie.ContactSettings,
-               "model": bogie.BogieParams}
-    routed = route_overrides(tuple(overrides), targets, source)
+    targets = {"scenario": ScenarioParams, "contact": bogie.ContactSettings}
+    routed, pending = _route_settings(tuple(overrides), targets)
     contact_table = data.pop(CONTACT_TABLE, {})
     if not isinstance(contact_table, dict):
         raise ParameterError(f"{source}: {CONTACT_TABLE!r} must be a table [{CONTACT_TABLE}]")
@@ -699,8 +708,7 @@ def _load_scenario(path: str | Path, overrides: tuple[str, ...]) -> Scenario:
         where = "--set model" if model_from_cli else f"{source}: parameter 'model'"
         raise ParameterError(f"{where}: model file {settings.model!r} not found "
                              f"(looked at {model_path})")
-    in_file = _model_overrides(settings.model_overrides, bogie.BogieParams, source)
-    model = load(bogie.BogieParams, model_path, in_file + routed["model"])
+    model = _load_model(model_path, settings.model_overrides, routed, pending, source)
     name = settings.name or path.stem
     scenario = Scenario(name, path, settings, contact, model_path, model, tuple(overrides))
     # the files the scenario names are read now, so that a bad one stops before any run
@@ -710,21 +718,55 @@ def _load_scenario(path: str | Path, overrides: tuple[str, ...]) -> Scenario:
     return scenario
 
 
-def _model_overrides(items: tuple[str, ...], model_cls: type,
-                     source: str) -> list[tuple[str, Any]]:
-    """Parse ``model_overrides`` entries; unknown model parameters name the file."""
-    out = []
-    for item in items:
+def _route_settings(overrides: tuple[str, ...], targets: dict[str, type]
+                    ) -> tuple[dict[str, list[tuple[str, Any]]], list[tuple[str, Any]]]:
+    """``--set`` strings of the scenario and contact sets (:func:`route_overrides`), and the
+    others (model keys or unknown: checked when the model file is read)."""
+    routed: dict[str, list[tuple[str, Any]]] = {label: [] for label in targets}
+    pending = []
+    for text in overrides:
+        name, value = parse_override(text)
+        if any(_knows(cls, name) for cls in targets.values()):
+            for label, items in route_overrides((text,), targets, "").items():
+                routed[label] += items
+        else:
+            pending.append((name, value))
+    return routed, pending
+
+
+def _load_model(model_path: Path, model_overrides: tuple[str, ...],
+                routed: dict[str, list[tuple[str, Any]]], pending: list[tuple[str, Any]],
+                source: str):
+    """The vehicle of ``model_path`` with the scenario's ``model_overrides`` and the
+    ``--set`` options no scenario or contact key took; a ``--set`` name that is also a
+    model key is ambiguous."""
+    from trambogie.vehicle import loader
+    path_text = str(model_path)
+    tree = loader.resolve_tree(read_toml(model_path), path_text)
+    index = loader.key_index(tree, path_text)
+    for label, items in routed.items():
+        for name, value in items:
+            if loader.matches(index, name):
+                raise ParameterError(
+                    f"--set {name}: {name!r} is a parameter of both the {label} and the model; "
+                    f"qualify it, e.g. --set <table>.{name}={value} or its model path")
+    for item in model_overrides:
         try:
             name, value = parse_override(item)
         except ParameterError:
             raise ParameterError(f"{source}: parameter 'model_overrides' entry {item!r} must "
                                  "be NAME=VALUE") from None
-        if not _knows(model_cls, name):
+        if not loader.matches(index, name):
             raise ParameterError(f"{source}: parameter 'model_overrides' entry {item!r}: "
                                  f"unknown model parameter {name!r}")
-        out.append((name, value))
-    return out
+        loader.apply_override(index, name, value, f"{source}: model_overrides {item!r}")
+    for name, value in pending:
+        if not loader.matches(index, name):
+            raise ParameterError(
+                f"--set {name}: unknown parameter {name!r}: not a parameter of the scenario "
+                f"({source}), of its [contact] table or of the model ({model_path.name})")
+        loader.apply_override(index, name, value, f"--set {name}")
+    return loader.build_vehicle(tree, path_text)
 
 
 MAX_EXTENDS = 8

@@ -185,8 +185,9 @@ def save_resolved(scenario: Scenario, writer: ResultsWriter) -> None:
     header = (f"# Resolved scenario {scenario.name!r} from {scenario.path}"
               f"{' with --set ' + ' '.join(scenario.overrides) if scenario.overrides else ''}\n")
     writer.write_text("scenario.toml", header + dump_toml(tables))
-    writer.write_text("model.toml", f"# Resolved model parameters from {scenario.model_path}\n"
-                      + dump_toml(tables_of(scenario.model)))
+    from trambogie.vehicle.toml import dump
+    writer.write_text("model.toml", dump(tables_of(scenario.model),
+                                         f"Resolved model from {scenario.model_path}"))
 
 
 def run_scenario(
