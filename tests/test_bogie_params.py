@@ -20,11 +20,15 @@ def test_generic_file_loads_and_carries_35_kN_per_wheel():
 
 
 @pytest.mark.parametrize("override, key", [
-    ("axle_diameter=-0.1", "axle_diameter"),
+    ("axlebridge.diameter=-0.1", "diameter"),
     ("rim_mass=0", "rim_mass"),
-    ("primary_offset=0.9", "primary_offset"),
-    ("axle_elements=1", "axle_elements"),
-    ("resilient_stiffness=[1e8, 1e8, 0.0, 1e7, 1e7, 1e6]", "resilient_stiffness"),
+    ("lateral_offset=0.9", "lateral_offset"),
+    ("axlebridge.elements=1", "elements"),
+    ("layer_axial=0.0", "layer_axial"),
+    ("secondary.dy=-1.0", "dy"),
+    # flat names are translated (the calibration's and older scripts' overrides)
+    ("axle_diameter=-0.1", "diameter"),
+    ("resilient_stiffness=[1e8, 1e8, 0.0, 1e7, 1e7, 1e6]", "layer_axial"),
     ("secondary_damping=[1.0, 2.0]", "secondary_damping"),
 ])
 def test_bad_values_name_key_and_source(override, key):
@@ -36,8 +40,10 @@ def test_bad_values_name_key_and_source(override, key):
 def test_stiffness_scale_override_and_file_name_in_errors(tmp_path):
     assert load_bogie(overrides=["axle_stiffness_scale=1.5"]).axle_stiffness_scale == 1.5
     bad = tmp_path / "bad.toml"
-    bad.write_text(GENERIC.read_text().replace("axle_density = 7850.0", "axle_density = -1.0"))
-    with pytest.raises(ParameterError, match=r"bad\.toml.*axle_density"):
+    text = GENERIC.read_text()
+    assert "density = { value = 7850.0" in text
+    bad.write_text(text.replace("density = { value = 7850.0", "density = { value = -1.0"))
+    with pytest.raises(ParameterError, match=r"bad\.toml.*density"):
         load_bogie(bad)
 
 

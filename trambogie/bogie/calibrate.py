@@ -298,8 +298,11 @@ def _carbody_mass(keys: Mapping[str, object], base) -> float:
 
 
 def overrides(values: Mapping[str, float], base) -> list[str]:
-    """``--set`` strings of :func:`model_values`."""
-    return [f"{k}={_toml(v)}" for k, v in model_values(values, base).items()]
+    """``--set`` strings of :func:`model_values`, in the vehicle format's keys (suffixes
+    applied to both axles: :func:`trambogie.vehicle.flat.flat_override`)."""
+    from trambogie.vehicle.flat import flat_override
+    return [f"{key}={_toml(value)}" for k, v in model_values(values, base).items()
+            for key, value in flat_override(k, v)]
 
 
 def _toml(v) -> str:
@@ -421,7 +424,7 @@ def calibrate_bogie(scenario: str = BASE_SCENARIO, workers: int = 2, max_evaluat
     """
     from trambogie.calibration import calibrate
     from trambogie.scenario import load_scenario
-    base = load_scenario(scenario).model
+    base = load_scenario(scenario).model.flat()  # the knobs are flat keys
     mapper, pool = process_map(workers)
     try:
         return calibrate(PointEvaluator(scenario, base), [k.free() for k in knobs], targets(),
@@ -468,7 +471,7 @@ def best_start(scenario: str = BASE_SCENARIO, n: int = 32, workers: int = 2, see
     """The best of the priors and :func:`start_points` by :func:`objective`:
     (values, its objective, every point's objective)."""
     from trambogie.scenario import load_scenario
-    base = load_scenario(scenario).model
+    base = load_scenario(scenario).model.flat()  # the knobs are flat keys
     points = [{k.name: k.prior for k in knobs}] + start_points(n, knobs, seed)
     score = _Scored(PointEvaluator(scenario, base), table1_targets())
     mapper, pool = process_map(workers)
@@ -509,7 +512,7 @@ def sensitivities(scenario: str, values: Mapping[str, float], step: float = 5e-3
     Jacobian in the identifiability report: that one used the optimiser's larger step
     (2 %), which can straddle a change of mode identity."""
     from trambogie.scenario import load_scenario
-    base = load_scenario(scenario).model
+    base = load_scenario(scenario).model.flat()  # the knobs are flat keys
     names = tuple(k.name for k in knobs)
     points = [dict(values)]
     for n in names:
@@ -571,14 +574,16 @@ def _knob_comment(knob: Knob, value: float) -> list[str]:
 def render_model(result, base, ev: Evaluation | None = None, knobs=KNOBS,
                  base_file: str = "tram_bogie_generic.toml", command: str = "",
                  sens: Sensitivity | None = None) -> str:
-    """The calibrated bogie as a model file: every key of ``base`` (BogieParams), the
-    calibrated ones with their knobs' values, bounds and reasons as comments, a header with
+    """The calibrated bogie as a model file in the vehicle format: every key of ``base``
+    (the flat BogieParams, :func:`trambogie.vehicle.flat.vehicle_data`), the calibrated ones
+    with their knobs' values, bounds and reasons as their sources, a header with
     what was fitted, the achieved targets and the identifiability (``result``: the
     :class:`~trambogie.calibration.CalibrationResult`)."""
     import textwrap
-    from dataclasses import replace
+    from dataclasses import fields, replace
 
-    from trambogie.scenario.config import dump_toml, tables_of
+    from trambogie.vehicle.flat import vehicle_data
+    from trambogie.vehicle.toml import dump
     values = model_values(result.parameters, base)
     params = replace(base, **{k: tuple(v) if isinstance(v, list) else v
                               for k, v in values.items()})
@@ -626,21 +631,22 @@ def render_model(result, base, ev: Evaluation | None = None, knobs=KNOBS,
             f"{k} {v:.4g}" for k, v in ev.chain.items()))
     head.append("# Fixed (generic): geometry, car body inertia, frame, secondary, primary "
                 "offset, wheel profile; contact and friction are the scenario's.")
-    lines = [*head, ""]
-    for line in dump_toml(tables_of(params)).splitlines():
-        key = line.split("=")[0].strip() if "=" in line else ""
-        for name in KEY_KNOBS.get(key, ()):
-            lines += _knob_comment(by_name[name], result.parameters[name]) if name in by_name else []
-        if key in DERIVED_NOTES:
-            lines.append(f"# ({DERIVED_NOTES[key]})")
-        lines.append(line)
+    sources = {}
+    for key in (f.name for f in fields(params)):
+        notes = [" ".join(_knob_comment(by_name[n], result.parameters[n]))[2:]
+                 for n in KEY_KNOBS.get(key, ()) if n in by_name]
+        notes += [f"({DERIVED_NOTES[key]})"] if key in DERIVED_NOTES else []
+        sources[key] = " ".join(notes) if notes else f"the base model's value ({base_file})"
     wrapped = []
-    for line in lines:
-        if line.startswith("#") and len(line) > 100:
+    for line in head:
+        if len(line) > 100:
             wrapped += textwrap.wrap(line, 100, subsequent_indent="#     ")
         else:
             wrapped.append(line)
-    return "\n".join(wrapped) + "\n"
+    text = "\n".join(line[2:] if line.startswith("# ") else line.lstrip("#") for line in wrapped)
+    return dump(vehicle_data(params, sources, name="tram_bogie_calibrated",
+                             description="the detailed tram bogie calibrated to Table 1's two "
+                             "lateral modes"), text)
 
 
 # ---- the paper's c_A variants (issue 10 §3) ---------------------------------------------

@@ -16,11 +16,11 @@ written once in :mod:`trambogie.bogie.model`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Literal
 
-from trambogie.params import MODELS_DIR, ParameterError, load, param
+from trambogie.params import MODELS_DIR, ParameterError, param
 
 GENERIC = MODELS_DIR / "tram_bogie_generic.toml"
 GRAVITY = 9.81  # m/s^2
@@ -92,10 +92,25 @@ class AxleView(AxleQuantities):
     wheel_radius: float
 
 
-def validate_axle(p, source: str) -> None:
+def validate_axle(p, source: str, names: dict[str, str] | None = None) -> None:
     """Checks across one axle's keys (``p``: :class:`BogieParams` or :class:`AxleView`):
     primaries inside the axle, wheel radius, portal legs above the rail and outside the
-    primaries, the portal keys only on a portal."""
+    primaries, the portal keys only on a portal.  ``names``: the keys as the user wrote
+    them ({flat name: key}, e.g. the vehicle format's ``primary.lateral_offset``)."""
+    source = _renamed(source, names)
+    try:
+        _validate_axle(p, source)
+    except ParameterError as exc:
+        raise ParameterError(_renamed(str(exc), names)) from None
+
+
+def _renamed(text: str, names: dict[str, str] | None) -> str:
+    for flat, key in (names or {}).items():
+        text = text.replace(f"'{flat}'", f"'{key}'")
+    return text
+
+
+def _validate_axle(p, source: str) -> None:
     if p.axle_elements < 2 or p.axle_elements > 40:
         raise ParameterError(f"{source}: parameter 'axle_elements' = {p.axle_elements} "
                              "must be in 2..40")
@@ -295,5 +310,22 @@ class ContactSettings:
 
 
 def load_bogie(path: str | Path | None = None, overrides=()) -> BogieParams:
-    """Load a bogie parameter file (default: ``trambogie/data/models/tram_bogie_generic.toml``)."""
-    return load(BogieParams, GENERIC if path is None else path, overrides)
+    """The flat parameter set of a model file of the classic layout (default:
+    ``trambogie/data/models/tram_bogie_generic.toml``; :meth:`Vehicle.flat
+    <trambogie.vehicle.description.Vehicle.flat>`); ``overrides`` in flat names or in the
+    vehicle format's keys."""
+    from trambogie.params import parse_override
+    from trambogie.vehicle import load_vehicle
+    from trambogie.vehicle.flat import flat_override
+    flat_names = {f.name for f in fields(BogieParams)}
+    items = []
+    for item in overrides:
+        name, value = parse_override(item) if isinstance(item, str) else item
+        if name not in flat_names:
+            items.append((name, value))
+            continue
+        try:
+            items += flat_override(name, value)
+        except ParameterError as exc:
+            raise ParameterError(f"--set {name}: {exc}") from None
+    return load_vehicle(GENERIC if path is None else path, items).flat()

@@ -184,24 +184,30 @@ def print_solver_messages(lines: list[str], verbose: bool, where: str) -> None:
 
 
 def _list_parameters(args) -> int:
-    """Print the parameters of the three sets --set can reach (values from SCENARIO)."""
-    from trambogie.bogie.params import BogieParams, ContactSettings
+    """Print the parameters of the three sets --set can reach (values from SCENARIO; the
+    model's keys by full path, with their sources; without SCENARIO the generic model's)."""
+    from trambogie.bogie.params import ContactSettings
     from trambogie.params import describe
     from trambogie.scenario import ScenarioParams
+    from trambogie.vehicle import load_vehicle
+    from trambogie.vehicle.toml import describe as describe_vehicle
 
     scenario = load(args) if args.scenario else None
     sets = (("scenario", ScenarioParams, scenario and scenario.settings),
-            ("contact", ContactSettings, scenario and scenario.contact),
-            ("model", BogieParams, scenario and scenario.model))
+            ("contact", ContactSettings, scenario and scenario.contact))
     rows = [{"set": label, **row, **({"value": getattr(obj, row["name"])} if obj else {})}
             for label, cls, obj in sets for row in describe(cls)]
+    vehicle = scenario.model if scenario else load_vehicle("tram_bogie_generic")
+    rows += [{"set": "model", **row} for row in describe_vehicle(vehicle)]
     if args.json:
         print_json(rows)
         return 0
     for r in rows:
-        where = f"{r['section']}.{r['name']}" if r["section"] else r["name"]
+        where = (f"{r['section']}.{r['name']}" if r["section"] and r["set"] != "model"
+                 else r["name"])
         value = f" = {r['value']!r}" if "value" in r else ""
-        print(f"{r['set']:8s} {where:40s} [{r['unit']}] {r['doc']}{value}")
+        source = f"  [source: {r['source']}]" if r.get("source") else ""
+        print(f"{r['set']:8s} {where:40s} [{r['unit']}] {r['doc']}{value}{source}")
     return 0
 
 

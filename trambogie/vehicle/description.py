@@ -97,7 +97,7 @@ class Element:
     template: ModuleType
     params: Any
     mount: Any = None
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
 
 @dataclass(frozen=True)
@@ -111,7 +111,7 @@ class Axle:
     axlebridge: Element
     primary: Element
     wheel: Element
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     @property
     def wheel_names(self) -> tuple[str, str]:
@@ -159,7 +159,7 @@ class Bogie:
     frame: Element
     secondary: Element
     axles: tuple[Axle, ...]
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     @property
     def wheelbase(self) -> float:
@@ -189,7 +189,7 @@ class Vehicle:
     axle_stiffness_scale: float = 1.0
     cA_scale: float = 1.0
     source: str = ""
-    sources: Mapping[str, str] = field(default_factory=dict)
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
         VehicleKeys(axle_stiffness_scale=self.axle_stiffness_scale,

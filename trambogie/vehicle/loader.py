@@ -355,9 +355,11 @@ def build_vehicle(tree: dict, source: str) -> Vehicle:
                       carbodies=tuple(carbodies), bogies=tuple(bogies),
                       axle_stiffness_scale=top.axle_stiffness_scale, cA_scale=top.cA_scale,
                       source=source, sources=top_sources)
+    from trambogie.bogie.params import validate_axle
+    from trambogie.vehicle.flat import SCALARS
+    names = {flat: ".".join(key) for flat, key in SCALARS.items()}
     for axle in vehicle.axles:
-        from trambogie.bogie.params import validate_axle
-        validate_axle(axle.view(vehicle.axle_stiffness_scale), f"{source}: {axle.name}")
+        validate_axle(axle.view(vehicle.axle_stiffness_scale), f"{source}: {axle.name}", names)
     return vehicle
 
 

@@ -60,6 +60,31 @@ def vehicle_tables(vehicle: Vehicle) -> dict[str, Any]:
     return out
 
 
+def describe(vehicle: Vehicle) -> list[dict[str, Any]]:
+    """One row per key of the vehicle (``--list-parameters``): name (full dotted path),
+    section (the block), unit, check, bounds, doc, value and source ("" if none)."""
+    rows = []
+
+    def add(path: str, obj: Any, sources) -> None:
+        for f in dataclasses.fields(obj):
+            rows.append({"name": f"{path}.{f.name}" if path else f.name, "section": path,
+                         "unit": f.metadata.get("unit", ""), "check": f.metadata.get("check", "any"),
+                         "bounds": f.metadata.get("bounds"), "doc": f.metadata.get("doc", ""),
+                         "value": _plain(getattr(obj, f.name)), "source": sources.get(f.name, "")})
+
+    add("", VehicleKeys(axle_stiffness_scale=vehicle.axle_stiffness_scale,
+                        cA_scale=vehicle.cA_scale), vehicle.sources)
+    for e in vehicle.elements():
+        add(e.path, e.params, e.sources)
+        if e.mount is not None:
+            add(e.path, e.mount, e.sources)
+    return rows
+
+
+def _plain(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
 def dump(data: dict[str, Any], header: str = "") -> str:
     """TOML text of vehicle data: top-level keys, then ``[[carbody]]`` and ``[[bogie]]``
     with their sub-tables and ``[[bogie.axle]]`` (the order TOML needs: a sub-table header
