@@ -188,7 +188,7 @@ class Vehicle:
     bogies: tuple[Bogie, ...]
     axle_stiffness_scale: float = 1.0
     cA_scale: float = 1.0
-    source: str = ""
+    source: str = field(default="", compare=False)
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
