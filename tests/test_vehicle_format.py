@@ -119,3 +119,23 @@ def test_list_parameters_shows_paths_and_sources(capsys):
     row = by_name["bogie1.axle1.axlebridge.drop"]
     assert row["unit"] == "m" and row["value"] > 0 and "prior" in row["source"]
     assert "bogie1.axle2.wheel.layer_tilt" in by_name
+
+
+def test_calibration_writes_the_vehicle_format():
+    """render_model (trambogie calibrate's model file): the vehicle format, the calibrated
+    keys with their knob's value and reason as source, readable back."""
+    from types import SimpleNamespace
+
+    from trambogie.bogie.calibrate import KNOBS, render_model
+    base = load_vehicle(GENERIC).flat()
+    values = {k.name: k.prior for k in KNOBS}
+    values["hub_mass"] = 95.0
+    result = SimpleNamespace(parameters=values, achieved={}, singular_values=[1.0], rank=1,
+                             unidentified=[], at_bound={})
+    text = render_model(result, base)
+    v = vehicle_from_data(tomllib.loads(text), "calibrated.toml")
+    assert {a.wheel.params.hub_mass for a in v.axles} == {95.0}
+    assert "prior" in v.axles[0].wheel.sources["hub_mass"]
+    assert v.axles[0].axlebridge.type == "portal"
+    # the car body share keeps the base's static wheel load
+    assert v.static_wheel_load == pytest.approx(base.static_wheel_load, rel=1e-12)

@@ -118,7 +118,7 @@ def operating_point(model) -> OperatingPoint:
     if curvature == 0:
         raise ReductionError(f"reduction: the model is not in the curve (track_s = {s:.2f} m)")
     return OperatingPoint(
-        time_s=float(model.time), track_s=float(s), gamma=float(model.angle_of_attack("leading")),
+        time_s=float(model.time), track_s=float(s), gamma=float(model.angle_of_attack(model.axle_names[0])),
         FN=float(s_in.normal_force[0]), creepage=tuple(float(x) for x in s_in.creepage[0]),
         V0=float(abs(v[0] * math.cos(psi) + v[1] * math.sin(psi))),
         Omega=float(model.speed * curvature), rC=float(radius[outer]),
