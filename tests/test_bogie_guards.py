@@ -90,11 +90,11 @@ def test_derailment_stops_the_run_and_names_the_wheel(tmp_path, capsys):
     summary, data = _saved(out)
     assert f": derailed; results in {out}" in printed
     message = summary["message"]
-    m = re.fullmatch(r"wheel (\w+) lifted ([\d.]+) mm above its static height "
+    m = re.fullmatch(r"wheel ([\w.]+) lifted ([\d.]+) mm above its static height "
                      r"\(threshold 0\.01 mm\) at t = (\d+\.\d+) s", message)
     assert m, message
     wheel, lift, stop_time = m.group(1), float(m.group(2)) * 1e-3, float(m.group(3))
-    assert wheel in model_module.WHEEL_NAMES
+    assert wheel in [str(w) for w in data["wheel_names"]]
     # checked at every step (h = 0.1 ms), so the reported lift is only just above it
     assert threshold < lift < 1.2 * threshold
     assert 0.01 < stop_time < 0.1  # after the curve entry, before t_end

@@ -1,21 +1,24 @@
-"""Assembly of the detailed Exudyn tram bogie model, its run loop and its guards.
+"""The detailed Exudyn tram model: construction from a vehicle description, its run loop and
+its guards.
 
-The model (issue 4; the detailed system model the paper reduced its minimal model from):
-one non-driven low-floor tram module, reduced as in Zehetbauer, Edelmann & Plöchl (VSD 2023):
+The model (issue 4; the detailed system model the paper reduced its minimal model from),
+assembled from a model file (:mod:`trambogie.vehicle`, docs/model-format.md) by
+:mod:`.assembly`; the shipped bogie is one non-driven low-floor tram module, reduced as in
+Zehetbauer, Edelmann & Plöchl (VSD 2023):
 
 - a massless-in-effect *traction body* whose six coordinates are prescribed
-  (``CoordinateConstraint`` with ``offsetUserFunction``): it moves at constant ``speed``
+  (``CoordinateConstraint`` offsets set every step): it moves at constant ``speed``
   along the track centre line, its x axis on the tangent, z up;
-- the rigid car body hangs on the traction body through a bushing that is stiff in x, y and
-  yaw, free in z and carries the torsional roll and pitch supports that replace the
-  omitted neighbouring modules (the traction body is level, so its frame is the inertial
-  frame for roll and pitch);
-- the rigid bogie frame under the car body on the secondary suspension (one bushing at the
-  bogie centre);
-- two axlebridges (:mod:`.axlebridge`, geometrically exact beams), each on two primary
-  bushings;
-- four independently rotating resilient wheels (:mod:`.wheel`);
-- wheel-rail contact at the four rims (:mod:`.contact_force`): one ``ObjectGenericODE2``
+- the rigid car body hangs on the traction body through its ``support`` element (for the
+  bogie under the car body's centre stiff in x, y and yaw, free in z, with the torsional
+  roll and pitch supports that replace the omitted neighbouring modules; the traction
+  body is level, so its frame is the inertial frame for roll and pitch);
+- per bogie, the rigid frame under the car body on the secondary suspension (one element
+  at the bogie centre);
+- per axle, the axlebridge (:mod:`.axlebridge`: straight or portal beam) on two primary
+  elements, two wheels on bearings at its ends (:mod:`.wheel`: resilient or rigid), the
+  wheelset's coupling of the two (none: independently rotating; a solid axle's shaft);
+- wheel-rail contact at every rim (:mod:`.contact_force`): one ``ObjectGenericODE2``
   over the rim nodes whose user functions evaluate the compiled contact chain of
   :mod:`.contact_kernel` for all wheels in one call, inside Newton's iteration (no lagged
   loads), with its Jacobian by compiled central differences.
@@ -26,10 +29,12 @@ wheel frame, so that the spin is their third angle and no Jacobian depends on it
 
 Frames and names: :mod:`.bodies` (body frames, the wheel frame of every spinning marker),
 ``docs/results-format.md`` (wheel and body names, sample keys), :mod:`trambogie.track`
-(track frame, left/right, inner/outer).  ``leading`` is the axle at +x (running direction).
-The model is assembled on the straight at the traction body's arc length
-``initial_track_s`` (default: half the wheelbase plus one wheel radius, so the trailing
-wheels are on the track).
+(track frame, left/right, inner/outer).  Part names (contract of issue 12): axles
+``bogie1.axle1`` ... in running order (:attr:`BogieModel.axle_names`: the first leads),
+wheels ``bogie1.axle1.left`` ..., bodies :attr:`BogieModel.body_names`.  The model is
+assembled on the straight at the traction body's arc length ``initial_track_s``
+(default: the last axle's distance behind the car body's centre plus one wheel radius, so
+the last wheels are on the track).
 
 Angle of attack: ``aoa.<axle>`` = heading of the wheelset's rolling direction (normal to its
 axle, in the plane) minus the track heading at the wheelset, counter-clockwise positive.

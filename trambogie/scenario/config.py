@@ -761,12 +761,27 @@ def _load_model(model_path: Path, model_overrides: tuple[str, ...],
                                  f"unknown model parameter {name!r}")
         loader.apply_override(index, name, value, f"{source}: model_overrides {item!r}")
     for name, value in pending:
-        if not loader.matches(index, name):
-            raise ParameterError(
-                f"--set {name}: unknown parameter {name!r}: not a parameter of the scenario "
-                f"({source}), of its [contact] table or of the model ({model_path.name})")
-        loader.apply_override(index, name, value, f"--set {name}")
+        for key, v in _model_keys(index, name, value):
+            if not loader.matches(index, key):
+                raise ParameterError(
+                    f"--set {name}: unknown parameter {name!r}: not a parameter of the scenario "
+                    f"({source}), of its [contact] table or of the model ({model_path.name})")
+            loader.apply_override(index, key, v, f"--set {name}")
     return loader.build_vehicle(tree, path_text)
+
+
+def _model_keys(index, name: str, value: Any) -> list[tuple[str, Any]]:
+    """The model keys of a ``--set``: the name itself, or a flat name of the model files
+    before the vehicle format (``primary_stiffness=[...]``) as the keys it became."""
+    from trambogie.bogie.params import BogieParams
+    from trambogie.vehicle import loader
+    from trambogie.vehicle.flat import flat_override
+    if loader.matches(index, name) or name not in {f.name for f in dataclasses.fields(BogieParams)}:
+        return [(name, value)]
+    try:
+        return flat_override(name, value)
+    except ParameterError as exc:
+        raise ParameterError(f"--set {name}: {exc}") from None
 
 
 MAX_EXTENDS = 8

@@ -14,7 +14,6 @@ centre.  Names (contract of issue 12, §1): axle ``<bogie>.<axle>``, wheel
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import ModuleType
@@ -286,7 +285,3 @@ class Vehicle:
         (the calibration's parameter set); other layouts raise :class:`ParameterError`."""
         from trambogie.vehicle.flat import to_flat
         return to_flat(self)
-
-    def with_values(self, **values: Any) -> Vehicle:
-        """A copy with top-level keys replaced (``axle_stiffness_scale``, ``cA_scale``)."""
-        return dataclasses.replace(self, **values)

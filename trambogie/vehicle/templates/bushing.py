@@ -18,16 +18,21 @@ TYPE = "bushing"
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
 
 
+def _direction(axis: str, damping: bool = False) -> float:
+    """The stiffness (or damping) key of one direction: N/m or N m/rad (per velocity)."""
+    rotation = axis.startswith("r")
+    unit = ("N m/rad" if rotation else "N/m").replace("/", " s/" if damping else "/")
+    what = f"rotation about {axis[1]}" if rotation else f"translation along {axis}"
+    kind = "viscous damping" if damping else "stiffness"
+    return param("suspension", unit, f"{kind}, {what}", "nonnegative", default=0.0)
+
+
 def _k(axis: str) -> float:
-    unit = "N m/rad" if axis.startswith("r") else "N/m"
-    what = f"rotation about {axis[1]}" if axis.startswith("r") else f"translation along {axis}"
-    return param("suspension", unit, f"stiffness, {what}", "nonnegative", default=0.0)
+    return _direction(axis)
 
 
 def _d(axis: str) -> float:
-    unit = "N m s/rad" if axis.startswith("r") else "N s/m"
-    what = f"rotation about {axis[1]}" if axis.startswith("r") else f"translation along {axis}"
-    return param("suspension", unit, f"viscous damping, {what}", "nonnegative", default=0.0)
+    return _direction(axis, damping=True)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from trambogie.params import ParameterError, param
+from trambogie.params import param
+from trambogie.vehicle.templates.rigid_wheel import check_inertia_pair
 
 KIND = "wheel"
 TYPE = "resilient"
@@ -44,10 +45,7 @@ class Params:
 
     def validate(self, source: str) -> None:
         for name in ("hub_inertia", "rim_inertia"):
-            vals = getattr(self, name)
-            if len(vals) != 2 or min(vals) <= 0:
-                raise ParameterError(f"{source}: parameter {name!r} must be 2 positive values "
-                                     "[radial, spin] kg m^2")
+            check_inertia_pair(self, name, source)
 
     # the names of trambogie.bogie.wheel (layer order [radial x, radial z, axial, camber,
     # tilt, torsion] in the wheel frame)

@@ -23,16 +23,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from trambogie.params import param
+from trambogie.vehicle.templates import independent
 
 KIND = "wheelset"
 TYPE = "rigid_axle"
 
 
 @dataclass(frozen=True, kw_only=True)
-class Params:
-    wheel_spacing: float = param(
-        "wheelset", "m", "lateral distance of the two wheels' profile reference planes",
-        "positive")
+class Params(independent.Params):
     torsion_stiffness: float = param(
         "wheelset", "N m/rad", "torsional stiffness G J / L of the shaft between the wheel "
         "seats", "positive")

@@ -11,6 +11,14 @@ KIND = "wheel"
 TYPE = "rigid"
 
 
+def check_inertia_pair(p, name: str, source: str) -> None:
+    """``p.<name>`` is [about a radial axis, about the spin axis], both > 0."""
+    vals = getattr(p, name)
+    if len(vals) != 2 or min(vals) <= 0:
+        raise ParameterError(f"{source}: parameter {name!r} must be 2 positive values "
+                             "[radial, spin] kg m^2")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Params:
     radius: float = param("wheel", "m", "nominal rolling radius", "positive")
@@ -19,9 +27,7 @@ class Params:
         "wheel", "kg m^2", "inertias [about a radial axis, about the spin axis]")
 
     def validate(self, source: str) -> None:
-        if len(self.inertia) != 2 or min(self.inertia) <= 0:
-            raise ParameterError(f"{source}: parameter 'inertia' must be 2 positive values "
-                                 "[radial, spin] kg m^2")
+        check_inertia_pair(self, "inertia", source)
 
     @property
     def wheel_radius(self) -> float:
