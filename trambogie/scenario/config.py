@@ -756,17 +756,19 @@ def _load_model(model_path: Path, model_overrides: tuple[str, ...],
         except ParameterError:
             raise ParameterError(f"{source}: parameter 'model_overrides' entry {item!r} must "
                                  "be NAME=VALUE") from None
-        if not loader.matches(index, name):
-            raise ParameterError(f"{source}: parameter 'model_overrides' entry {item!r}: "
-                                 f"unknown model parameter {name!r}")
-        loader.apply_override(index, name, value, f"{source}: model_overrides {item!r}")
+        for key, v in _model_keys(index, name, value):
+            if not loader.matches(index, key):
+                raise ParameterError(f"{source}: parameter 'model_overrides' entry {item!r}: "
+                                     f"unknown model parameter {name!r}")
+            index = loader.apply_override(index, key, v, f"{source}: model_overrides {item!r}",
+                                          tree, path_text)
     for name, value in pending:
         for key, v in _model_keys(index, name, value):
             if not loader.matches(index, key):
                 raise ParameterError(
                     f"--set {name}: unknown parameter {name!r}: not a parameter of the scenario "
                     f"({source}), of its [contact] table or of the model ({model_path.name})")
-            loader.apply_override(index, key, v, f"--set {name}")
+            index = loader.apply_override(index, key, v, f"--set {name}", tree, path_text)
     return loader.build_vehicle(tree, path_text)
 
 

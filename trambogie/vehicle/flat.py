@@ -59,6 +59,10 @@ def flat_override(name: str, value: Any) -> list[tuple[str, Any]]:
     if name in SCALARS:
         slot, key = SCALARS[name]
         suffix = {"": key, "wheelset": key}.get(slot, f"{slot}.{key}")
+        if name == "axle_drop":  # the flat drop chose the axlebridge's shape
+            portal = isinstance(value, (int, float)) and value > 0
+            return [("axlebridge.type", "portal" if portal else "straight")] + (
+                [(suffix, value)] if portal else [])
         return [(suffix, value)]
     for prefix, slot in BUSHINGS.items():
         for what, letter in (("stiffness", "k"), ("damping", "d")):

@@ -87,7 +87,7 @@ def vehicle_from_data(data: dict, source: str, overrides: Iterable[str | tuple[s
     index = key_index(tree, source)
     for item in overrides:
         name, value = parse_override(item) if isinstance(item, str) else item
-        apply_override(index, name, value, origin or f"--set {name}")
+        index = apply_override(index, name, value, origin or f"--set {name}", tree, source)
     return build_vehicle(tree, source)
 
 
@@ -263,9 +263,11 @@ def matches(index: dict[str, _Key], name: str) -> list[str]:
     return [p for p in index if p.endswith("." + name)]
 
 
-def apply_override(index: dict[str, _Key], name: str, value: Any, origin: str) -> None:
+def apply_override(index: dict[str, _Key], name: str, value: Any, origin: str,
+                   tree: dict | None = None, source: str = "") -> dict[str, _Key]:
     """Set ``name`` (module docstring) to ``value`` in every instance it matches; the
-    source metadata says where the value came from."""
+    source metadata says where the value came from.  Returns the index, made anew from
+    ``tree`` when a ``type`` changed (another template has other keys)."""
     found = matches(index, name)
     if not found:
         raise ParameterError(f"{origin}: unknown model parameter {name!r}")
@@ -279,6 +281,32 @@ def apply_override(index: dict[str, _Key], name: str, value: Any, origin: str) -
         note = f"{origin}" + (f" (file: {old['source']})" if is_value_table(old)
                               and old.get("source") else "")
         k.table[k.key] = {"value": value, "source": note}
+    if tree is not None and any(index[p].key == "type" for p in found):
+        for p in found:  # the keys of the old template go with it
+            table = index[p].table
+            keep = set(_field_names(_template_of(table, _kind_of(index[p].generic),
+                                                 f"{source}: {p}").Params))
+            old = {f.generic.rsplit(".", 1)[-1] for q, f in index.items()
+                   if f.table is table and f.field is not None and f.cls is not None}
+            for key in old - keep - _MOUNT_KEYS:
+                table.pop(key, None)
+        return key_index(tree, source)
+    return index
+
+
+_MOUNT_KEYS = {f.name for slots in (CARBODY_SLOTS, BOGIE_SLOTS, AXLE_SLOTS)
+               for _, mount in slots.values() for f in dataclasses.fields(mount)}
+_MOUNT_KEYS |= {"position", "name", "like", "carbody"}
+
+
+def _kind_of(generic_type_path: str) -> str:
+    """The template kind of a block from the generic path of its ``type`` key."""
+    block = generic_type_path.rsplit(".", 1)[0]
+    slot = block.rsplit(".", 1)[-1]
+    for slots in (CARBODY_SLOTS, BOGIE_SLOTS, AXLE_SLOTS):
+        if slot in slots:
+            return slots[slot][0]
+    return {"carbody": "carbody", "axle": "wheelset"}[slot]
 
 
 def knows(tree: dict, source: str, name: str) -> bool:
