@@ -45,7 +45,7 @@ def collect(scenario_name: str) -> dict[str, np.ndarray]:
     from trambogie.scenario.runner import CURVE_LEAD, build_model
 
     scenario = load_scenario(scenario_name)
-    s0 = scenario.track().curve_entry - 0.5 * scenario.model.wheelbase - CURVE_LEAD
+    s0 = scenario.track().curve_entry - scenario.model.front_extent - CURVE_LEAD
     model = build_model(scenario, s0)
     loads = model.static_equilibrium()
     samples: list[dict] = []

@@ -84,12 +84,12 @@ def _check_where(model, where: str) -> None:
     from trambogie.params import ParameterError
     if where not in ("straight", "curve"):
         raise ParameterError(f"modes: 'where' must be 'straight' or 'curve', got {where!r}")
-    s = model.track_s()
+    s = model.track_s() + model.vehicle.front_extent  # the leading axle
     in_curve = abs(model.track.curvature(s)) > 0
     if in_curve != (where == "curve"):
         state = "in the curve" if in_curve else "on the straight"
         raise ParameterError(f"modes: asked for {where!r} but the model is {state} "
-                             f"(track_s = {s:.2f} m)")
+                             f"(leading axle at track_s = {s:.2f} m)")
 
 
 class Linearisation:

@@ -170,7 +170,7 @@ def settled_in_curve(scenario: Scenario, settle: float):
     the fast default settles 0.5 s in about 0.5 s of CPU; the state still rings after the
     flange impact, so a linearisation about it depends a little on the integrator's phase
     error - ``accuracy = "reference"`` gives the verified model's figures)."""
-    s0 = scenario.track().curve_entry - 0.5 * scenario.model.wheelbase - CURVE_LEAD
+    s0 = scenario.track().curve_entry - scenario.model.front_extent - CURVE_LEAD
     model = build_model(scenario, s0)
     model.static_equilibrium()
     model.run(settle, max(settle / 10, scenario.settings.step_size), lambda smp: None)
