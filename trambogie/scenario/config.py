@@ -14,8 +14,9 @@ It names the model file of the detailed model (a vehicle, ``format =
 NAME=VALUE`` overrides are routed to whichever of the three sets (scenario, contact, model)
 has the key: for the scenario and contact bare ``NAME`` or qualified ``table.NAME``, for the
 model a full dotted path (``bogie1.axle1.wheel.hub_mass``) or a suffix naming one key in
-every instance it matches (``hub_mass``); a key in none of them, or a bare key in more than
-one, is an error.
+every instance it matches (``hub_mass``); a key in none of them, or a bare key of both the
+scenario and the contact set, is an error; a bare name of the scenario or contact set is
+theirs even where a model key ends with it (``radius``: the track's; ``wheel.radius``).
 
 Timing of the curve entry
 -------------------------
@@ -708,7 +709,7 @@ def _load_scenario(path: str | Path, overrides: tuple[str, ...]) -> Scenario:
         where = "--set model" if model_from_cli else f"{source}: parameter 'model'"
         raise ParameterError(f"{where}: model file {settings.model!r} not found "
                              f"(looked at {model_path})")
-    model = _load_model(model_path, settings.model_overrides, routed, pending, source)
+    model = _load_model(model_path, settings.model_overrides, pending, source)
     name = settings.name or path.stem
     scenario = Scenario(name, path, settings, contact, model_path, model, tuple(overrides))
     # the files the scenario names are read now, so that a bad one stops before any run
@@ -735,21 +736,16 @@ def _route_settings(overrides: tuple[str, ...], targets: dict[str, type]
 
 
 def _load_model(model_path: Path, model_overrides: tuple[str, ...],
-                routed: dict[str, list[tuple[str, Any]]], pending: list[tuple[str, Any]],
-                source: str):
+                pending: list[tuple[str, Any]], source: str):
     """The vehicle of ``model_path`` with the scenario's ``model_overrides`` and the
-    ``--set`` options no scenario or contact key took; a ``--set`` name that is also a
-    model key is ambiguous."""
+    ``--set`` options no scenario or contact key took.  A bare name of the scenario or
+    contact set stays theirs (``radius`` is the track's, ``poisson_ratio`` the contact's, as
+    before the vehicle format); the model's keys of the same name take a longer path
+    (``wheel.radius``, ``axlebridge.poisson_ratio``)."""
     from trambogie.vehicle import loader
     path_text = str(model_path)
     tree = loader.resolve_tree(read_toml(model_path), path_text)
     index = loader.key_index(tree, path_text)
-    for label, items in routed.items():
-        for name, value in items:
-            if loader.matches(index, name):
-                raise ParameterError(
-                    f"--set {name}: {name!r} is a parameter of both the {label} and the model; "
-                    f"qualify it, e.g. --set <table>.{name}={value} or its model path")
     for item in model_overrides:
         try:
             name, value = parse_override(item)
