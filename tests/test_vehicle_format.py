@@ -51,6 +51,12 @@ def test_overrides_by_path_and_by_suffix():
         load_vehicle(GENERIC, ["ky=1e6"])
     with pytest.raises(ParameterError, match=r"--set hub_masss: unknown model parameter"):
         load_vehicle(GENERIC, ["hub_masss=90"])
+    # another template by --set: its own keys, the old template's gone
+    with pytest.raises(ParameterError, match=r"missing parameter 'bogie1\.axle1\.wheel\.mass'"):
+        load_vehicle(GENERIC, ["bogie1.axle1.wheel.type=rigid"])
+    v = load_vehicle(GENERIC, ["bogie1.axle1.wheel.type=rigid", "bogie1.axle1.wheel.mass=260",
+                               "bogie1.axle1.wheel.inertia=[7.5, 13.5]"])
+    assert [a.wheel.type for a in v.axles] == ["rigid", "resilient"]
 
 
 def test_scenario_overrides_and_variants_reach_the_model():

@@ -285,7 +285,7 @@ def apply_override(index: dict[str, _Key], name: str, value: Any, origin: str,
         for p in found:  # the keys of the old template go with it
             table = index[p].table
             keep = set(_field_names(_template_of(table, _kind_of(index[p].generic),
-                                                 f"{source}: {p}").Params))
+                                                 f"{origin}: {p.rsplit('.', 1)[0]}").Params))
             old = {f.generic.rsplit(".", 1)[-1] for q, f in index.items()
                    if f.table is table and f.field is not None and f.cls is not None}
             for key in old - keep - _MOUNT_KEYS:
