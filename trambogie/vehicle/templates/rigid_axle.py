@@ -14,7 +14,8 @@ shaft of 0.17 m between wheel seats 1.5 m apart: G π d⁴ / 32 / L = 8.1e10 x 8
 with 13.5 kg m² per wheel.  On the rail at tram speeds the longitudinal creep damping of
 each wheel, f11 r0² / V ~ 3e5 N m s/rad at 4 m/s, is far above the torsion mode's critical
 2 sqrt(k_t I_spin / 2) ~ 1e4 N m s/rad: it is overdamped (the linearisation shows no
-oscillatory mode that moves with k_t) - it rings only where the creep saturates.  The coupling makes the longitudinal creep forces of the two wheels
+oscillatory mode that moves with k_t) - it rings only where the creep saturates.
+The coupling makes the longitudinal creep forces of the two wheels
 act against each other: a lateral shift with the conicity λ gives the rolling-radius
 difference 2 λ y, the steering moment, and the kinematic (Klingel) hunting motion.
 """
