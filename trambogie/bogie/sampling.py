@@ -86,17 +86,11 @@ class StateSampler:
         from trambogie.bogie.axlebridge import NODE_ROTATION
 
         mbs, h = model.mbs, model.h
-        # body names of :mod:`.names`: car body, frame(s), axles, each wheel's hub and rim
-        carbody = model._body_node(h.carbody)
-        frame_nodes = {names.frame_name(b): model._body_node(h.frame)
-                       for b in names.bogie_names(h.axles)}
-        bodies = {names.CARBODY: carbody, **frame_nodes}
-        for a, beam in h.axles.items():
-            bodies[a] = beam.nodes[len(beam.nodes) // 2]
-        for w, wheel in h.wheels.items():
-            bodies.update(zip(names.wheel_body_names(w), (wheel.hub_node, wheel.rim_node),
-                              strict=True))
+        bodies = model.body_nodes()
         self.body_names = list(bodies)
+        # the same objects as in ``bodies``: Exudyn's NodeIndex neither hashes nor compares
+        # by its value ("in" finds these by identity)
+        rigid = [bodies[n] for n in (*h.carbodies, *(f"{b}.frame" for b in h.frames))]
         nodes = list(bodies.values())
         self._line: dict[str, slice] = {}
         self._cross: dict[str, np.ndarray] = {}
@@ -114,8 +108,7 @@ class StateSampler:
         for node in nodes:
             if node in model._frames:
                 frames.append(model._frames[node])
-            elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in (
-                    carbody, *frame_nodes.values()):
+            elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in rigid:
                 frames.append(NODE_ROTATION)  # beam nodes
             else:
                 frames.append(np.eye(3))

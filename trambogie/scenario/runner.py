@@ -171,7 +171,7 @@ def settled_in_curve(scenario: Scenario, settle: float):
     the fast default settles 0.5 s in about 0.5 s of CPU; the state still rings after the
     flange impact, so a linearisation about it depends a little on the integrator's phase
     error - ``accuracy = "reference"`` gives the verified model's figures)."""
-    s0 = scenario.track().curve_entry - 0.5 * scenario.model.wheelbase - CURVE_LEAD
+    s0 = scenario.track().curve_entry - scenario.model.front_extent - CURVE_LEAD
     model = build_model(scenario, s0)
     model.static_equilibrium()
     model.run(settle, max(settle / 10, scenario.settings.step_size), lambda smp: None)
@@ -186,8 +186,9 @@ def save_resolved(scenario: Scenario, writer: ResultsWriter) -> None:
     header = (f"# Resolved scenario {scenario.name!r} from {scenario.path}"
               f"{' with --set ' + ' '.join(scenario.overrides) if scenario.overrides else ''}\n")
     writer.write_text("scenario.toml", header + dump_toml(tables))
-    writer.write_text("model.toml", f"# Resolved model parameters from {scenario.model_path}\n"
-                      + dump_toml(tables_of(scenario.model)))
+    from trambogie.vehicle.toml import dump
+    writer.write_text("model.toml", dump(tables_of(scenario.model),
+                                         f"Resolved model from {scenario.model_path}"))
 
 
 def run_scenario(
