@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import exudyn.utilities as eu
 import numpy as np
 
+from trambogie.bogie import names
 from trambogie.bogie.axlebridge import NODE_ROTATION, Axlebridge
 from trambogie.bogie.axle_kernel import FloatingFrameAxle
 from trambogie.bogie.bodies import WHEEL_FRAME, body_marker, node_frame, node_marker

@@ -22,7 +22,6 @@ import numpy as np
 from numba import njit
 
 from trambogie.bogie import contact_kernel as ck
-from trambogie.bogie import names
 from trambogie.bogie.axle_kernel import rotation_and_g_nb
 from trambogie.contact.geometry import K_SLOTS
 from trambogie.track import project_nb
