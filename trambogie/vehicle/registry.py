@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from trambogie.vehicle.templates import (bushing, independent, portal, resilient, rigid_axle,
-                                         rigid_body, rigid_wheel, straight)
+from trambogie.vehicle.templates import (bump_stop, bushing, independent, nonlinear_bushing, portal,
+                                         resilient, rigid_axle, rigid_body, rigid_wheel,
+                                         spring_damper_series, straight)
 
 
 def register(*modules: ModuleType) -> dict[tuple[str, str], ModuleType]:
@@ -25,7 +26,7 @@ def register(*modules: ModuleType) -> dict[tuple[str, str], ModuleType]:
 
 
 TEMPLATES = register(rigid_body, bushing, independent, rigid_axle, straight, portal, resilient,
-                     rigid_wheel)
+                     rigid_wheel, nonlinear_bushing, spring_damper_series, bump_stop)
 
 
 def template(kind: str, type_: str) -> ModuleType | None:
