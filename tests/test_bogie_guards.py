@@ -166,7 +166,7 @@ def test_non_finite_state_stops_the_run_and_names_the_coordinate(tmp_path, monke
     # the per-step guard (the net for a NaN that the solver would not notice) names it too
     with pytest.raises(model_module.NonFinite, match=r"^non_finite: non-finite state at t = "
                        r"0\.004500 s: \w+ coordinate rim_leading_left y = nan"):
-        poison.model._guards()
+        poison.model.simulation.check_guards()
 
 
 def test_ctrl_c_inside_a_contact_user_function_is_an_interruption():

@@ -178,7 +178,7 @@ def test_rim_contact_jacobian_against_differences_of_the_forces():
     model.static_equilibrium()
     model.run(0.3, 0.1, lambda sample: None)
     rims = model.h.rims
-    q_all, qt_all = model._state()
+    q_all, qt_all = model.state_vectors()
     g = model.sampler._rim_gather
     q, qt = q_all[g].copy(), qt_all[g].copy()
     size = rims.size

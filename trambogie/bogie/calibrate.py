@@ -24,7 +24,7 @@ import numpy as np
 
 from trambogie.bogie import reduce as bogie_reduce
 from trambogie.bogie.modes import Linearisation
-from trambogie.reduction import (DEFAULT_BAND_HZ, SecondOrderSystem, band_grid, chain_from_modes,
+from trambogie.reduction import (DEFAULT_BAND_HZ, band_grid, chain_from_modes,
                                  decompose, rank_modes)
 from trambogie.reduction.identify import DEGENERATE_HZ
 
@@ -74,8 +74,8 @@ def _body_groups(model) -> dict[str, list[int]]:
         start = mbs.GetNodeODE2Index(node)
         return list(range(start, start + 6))
 
-    groups = {"carbody": coords(model._body_node(h.carbody)),
-              "frame": coords(model._body_node(h.frame))}
+    groups = {"carbody": coords(model.body_node(h.carbody)),
+              "frame": coords(model.body_node(h.frame))}
     for a, beam in h.axles.items():
         nodes = sorted({int(n) for n in list(beam.line) + list(beam.nodes)})
         groups[f"axle_{a}"] = [c for n in nodes for c in coords(n)]
@@ -183,10 +183,10 @@ def exact_reduction(model, band_hz: tuple[float, float] = DEFAULT_BAND_HZ,
     seconds.
     """
     point = bogie_reduce.operating_point(model)
-    lin, K_s, D_s = bogie_reduce.structure_linearisation(model)
+    lin, frozen = bogie_reduce.structure_linearisation(model)
     with _one_thread():
-        structure = SecondOrderSystem(lin.M, D_s, K_s, lin.row_rim, lin.row_rim)
-        dec = decompose(structure, outputs={"hub": lin.row_hub})
+        structure = lin.driving_point(frozen)
+        dec = decompose(structure, outputs={"hub": frozen.outputs[f"hub_contact_lateral.{lin.inner}"]})
         H = dec.receptance(band_grid(*band_hz, 601))
         (g1, g2), groups = rank_modes(list(dec.pairs), band_hz, float(np.max(np.abs(H))),
                                       DEGENERATE_HZ, source="exact decomposition")

@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from trambogie.bogie import modes as modes_module
-from trambogie.reduction import SecondOrderSystem, decompose
+from trambogie.bogie.linear_system import linearise
 
 
 @dataclass
@@ -97,44 +97,17 @@ class Linearisation(modes_module.Linearisation):
     def without(self, element: str) -> tuple[np.ndarray, np.ndarray]:
         """(K, D) with the velocity (contacts: and position) dependence of ``element``
         removed (module docstring).  ``element``: "contact_<wheel>" or a bushing name."""
-        model, mbs = self.model, self.model.mbs
         if element.startswith("contact_"):
-            contact = model.h.contacts[element[len("contact_"):]]
-            pos, rot, v, w = model._node_pose(model.h.wheels[contact.name].rim_node)
-            contact.frozen_velocity = (tuple(map(float, v)), tuple(map(float, w)))
-            contact.frozen_pose = (tuple(map(float, pos)), tuple(map(float, rot[:, 1])))
-            try:
-                return self._matrices()[1:3]
-            finally:
-                contact.frozen_velocity = contact.frozen_pose = None
-        obj = mbs.GetObjectNumber(element)
-        saved = np.asarray(mbs.GetObjectParameter(obj, "damping"))
-        mbs.SetObjectParameter(obj, "damping", np.zeros((6, 6)))
-        try:
-            return self.K, self._matrices()[2]
-        finally:
-            mbs.SetObjectParameter(obj, "damping", saved)
+            wheel = [element[len("contact_"):]]
+            system = linearise(self.model, frozen_velocity=wheel, frozen_pose=wheel)
+            return system.K, system.D
+        # a bushing's damping matrix zeroed: its stiffness stays in K_k = 0
+        return self.K, linearise(self.model, undamped=[element]).D
 
     @staticmethod
     def _effective(z: np.ndarray, omega: float, K: np.ndarray, D: np.ndarray) -> float:
         """Re(zᴴ D z) + Im(zᴴ K z) / ω: the part of a (K, D) pair that damps the mode."""
         return float(np.real(np.conj(z) @ D @ z) + np.imag(np.conj(z) @ K @ z) / omega)
-
-    @property
-    def decomposition(self):
-        """Modal decomposition of the inner rim's driving-point lateral receptance (cached)."""
-        if not hasattr(self, "_decomposition"):
-            self._decomposition = decompose(
-                SecondOrderSystem(self.M, self.D, self.K, self.row_rim, self.row_rim))
-        return self._decomposition
-
-    def inverse_mass(self, lam: complex) -> float:
-        """1/m = Re(2jω R) [1/kg] of the eigenvalue ``lam`` (module docstring)."""
-        pairs = self.decomposition.pairs
-        pair = min(pairs, key=lambda p: abs(p.eigenvalue - lam))
-        if abs(pair.eigenvalue - lam) > 1e-6 * abs(lam):
-            raise RuntimeError(f"crosscheck: eigenvalue {lam} not in the decomposition")
-        return pair.inverse_mass
 
     def _scale(self, lam: complex, z: np.ndarray, inv_m: float) -> float:
         """s = 2m / (2 + Im(zᴴ D z)/ω): energy e [N s/m per unit modal mass] to d (module
@@ -175,38 +148,31 @@ def damping_elements(model) -> list[str]:
     return names + ["secondary", "traction"]
 
 
-MASS_FACTOR = 2.0  # candidates of a label: 1/m at least the largest's over this factor
+def pick_modes(lin: Linearisation, band: tuple[float, float] = (20.0, 200.0),
+               found: list[tuple[complex, np.ndarray]] | None = None
+               ) -> dict[str, tuple[ContactMode, complex, np.ndarray]]:
+    """{"axle" | "rim": (contact mode, λ, z)}: the detailed model's counterparts of the
+    minimal model's two modes among the modes between ``band`` Hz, chosen by
+    :func:`.modes.select_contact_modes` (the hub moving with the rim, η >= 0.5, or the rim
+    alone, η <= 0.3; of those through which the creep force moves the inner rim easily the
+    least damped: the leading and trailing axles' in-phase modes are a near-degenerate pair,
+    and the lighter of the two need not be the one that self-excites).  ``found``: the
+    modes ``lin.modes(*band)`` computed already."""
+    found = lin.modes(*band) if found is None else found
+    return {key: (lin.contact_mode(*found[i]), *found[i])
+            for key, i in lin.contact_modes(found, band).items()}
 
 
 def leading_inner_modes(model, with_budget: bool = True,
-                        band: tuple[float, float] = (20.0, 200.0)) -> dict[str, ContactMode]:
-    """The detailed model's counterparts of the minimal model's two modes.
-
-    Of the modes between ``band`` Hz, "axle" candidates have the hub moving with the rim
-    (η >= 0.5, the thresholds of :mod:`.modes`), "rim" candidates η <= 0.3; of those through
-    which the creep force moves the inner rim easily (positive receptance modal mass at the
-    contact, 1/m at least the largest candidate's over ``MASS_FACTOR``) the least damped is
-    the one that matters: the leading and trailing axles' in-phase modes are a
-    near-degenerate pair, and the lighter of the two need not be the one that self-excites.
-    """
-    lin = Linearisation(model)
-    candidates: dict[str, list] = {"axle": [], "rim": []}
-    for lam, z in lin.modes(*band):
-        cm = lin.contact_mode(lam, z)
-        key = ("axle" if cm.eta >= modes_module.IN_PHASE else
-               "rim" if cm.eta <= modes_module.RIM_ALONE else None)
-        if key is not None:
-            candidates[key].append((cm, lam, z))
-    found: dict[str, tuple] = {}
-    for key, items in candidates.items():
-        items = [item for item in items if 0 < item[0].mass < math.inf]
-        if items:
-            largest = max(1.0 / cm.mass for cm, _, _ in items)
-            easy = [item for item in items if 1.0 / item[0].mass >= largest / MASS_FACTOR]
-            found[key] = min(easy, key=lambda item: item[0].damping_ratio)
+                        band: tuple[float, float] = (20.0, 200.0),
+                        lin: Linearisation | None = None) -> dict[str, ContactMode]:
+    """The detailed model's counterparts of the minimal model's two modes (:func:`pick_modes`),
+    with their damping budgets if ``with_budget``; ``lin``: a linearisation of ``model`` at
+    its current state made already."""
+    lin = Linearisation(model) if lin is None else lin
     out = {}
     elements = damping_elements(model) if with_budget else []
-    for key, (cm, lam, z) in found.items():
+    for key, (cm, lam, z) in pick_modes(lin, band).items():
         if with_budget:
             cm.budget = lin.budget(lam, z, elements)
         out[key] = cm
@@ -230,5 +196,5 @@ def minimal_reference(p) -> dict[str, dict]:
     return out
 
 
-__all__ = ["ContactMode", "Linearisation", "leading_inner_modes", "minimal_reference",
-           "damping_elements"]
+__all__ = ["ContactMode", "Linearisation", "damping_elements", "leading_inner_modes",
+           "minimal_reference", "pick_modes"]

@@ -53,9 +53,6 @@ Interface used by :mod:`trambogie.scenario`::
 
 from __future__ import annotations
 
-import gc
-import re
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -72,11 +69,9 @@ from trambogie.bogie.bodies import (
     node_frame,
     node_marker,
     rigid_body,
-    rotation_rates,
 )
 from trambogie.bogie.axle_kernel import FloatingFrameAxle
 from trambogie.bogie.compiled_forces import CompiledForces
-from trambogie.bogie.contact_kernel import D_ACTIVE, D_PZ, W_Z
 from trambogie.bogie.contact_force import (
     CONTACT_SLOTS,
     RimContacts,
@@ -368,7 +363,7 @@ class BogieModel:
         return self.solver.exudyn(self.time, t_end)
 
     # ---- state access ---------------------------------------------------------------------
-    def _node_pose(self, node: int):
+    def node_pose(self, node: int):
         """Position, rotation (the body's vehicle axes -> global for wheel nodes, node axes
         otherwise), velocity and angular velocity (global) of a node."""
         get = self.mbs.GetNodeOutput
@@ -380,8 +375,14 @@ class BogieModel:
         return (np.asarray(get(node, ot.Position)), rot, np.asarray(get(node, ot.Velocity)),
                 np.asarray(get(node, ot.AngularVelocity)))
 
-    def _body_node(self, body: int) -> int:
+    def body_node(self, body: int) -> int:
+        """The node of the rigid body object ``body``."""
         return self.mbs.GetObject(body)["nodeNumber"]
+
+    @property
+    def node_frames(self) -> dict[int, np.ndarray]:
+        """{node: fixed frame of the node in its body's vehicle axes} (the wheels' nodes)."""
+        return self._frames
 
     @property
     def sampler(self) -> StateSampler:
@@ -390,14 +391,14 @@ class BogieModel:
             self._sampler = StateSampler(self)
         return self._sampler
 
-    def _state(self) -> tuple[np.ndarray, np.ndarray]:
+    def state_vectors(self) -> tuple[np.ndarray, np.ndarray]:
         """Current ODE2 coordinates and velocities (bulk reads)."""
         sd = self.mbs.systemData
         return sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
 
     def wheel_samples(self) -> dict[str, WheelSample]:
         """Contact state of every wheel at the current (converged) state."""
-        detail, forces = self.sampler.wheel_details(*self._state())
+        detail, forces = self.sampler.wheel_details(*self.state_vectors())
         return {name: wheel_sample(detail[i], forces[i])
                 for i, name in enumerate(self.h.contacts)}
 
@@ -407,322 +408,48 @@ class BogieModel:
 
     def sample(self) -> dict:
         """One instant in the keys of docs/results-format.md (without the N axis)."""
-        return self.sampler.sample(*self._state())
+        return self.sampler.sample(*self.state_vectors())
 
     def angle_of_attack(self, axle: str) -> float:
         """Angle of attack of ``axle`` [rad] (module docstring)."""
         return float(self.sample()[f"aoa.{axle}"])
 
-    # ---- static equilibrium ---------------------------------------------------------------
-    def static_equilibrium(self) -> dict[str, float]:
-        """Find the equilibrium on the straight and start from it travelling at ``speed``.
-
-        Solves Exudyn's static problem (velocities zero, so no creep forces) with the
-        gravity ramped over load steps, then sets every body's velocity to the forward
-        speed and the wheels' spin to v / r0.  Returns the wheel loads [N].
-        """
-        mbs = self.mbs
-        s = self._settings(0.0)
-        s.staticSolver.numberOfLoadSteps = 10
-        s.staticSolver.newton.relativeTolerance = 1e-10
-        s.staticSolver.newton.absoluteTolerance = 1e-4
-        s.staticSolver.newton.maxIterations = 50
-        s.staticSolver.verboseMode = 0
-        sd = mbs.systemData
-        for config in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
-            sd.SetODE2Coordinates_t(np.zeros(sd.ODE2Size()), configuration=config)
-        self._set_spin_locks(True)
-        try:
-            mbs.SolveStatic(s)
-        except (exu.ExudynError, RuntimeError) as exc:
-            if _USER_FUNCTION_INTERRUPT.search(str(exc)):  # Ctrl-C inside a user function
-                raise KeyboardInterrupt from None
-            if not isinstance(exc, RuntimeError):
-                raise
-            raise SolverDiverged(message="static equilibrium did not converge: "
-                                 f"{_first_line(exc)}") from None
-        finally:
-            self._set_spin_locks(False)
-        q = mbs.systemData.GetODE2Coordinates()
-        mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
-        radii = self._rolling_radii(q)
-        qt = self._travelling_velocities(radii)
-        mbs.systemData.SetODE2Coordinates_t(qt, configuration=exu.ConfigurationType.Initial)
-        mbs.systemData.SetODE2Coordinates_tt(np.zeros_like(qt),
-                                             configuration=exu.ConfigurationType.Initial)
-        mbs.systemData.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Current)
-        mbs.systemData.SetODE2Coordinates_t(qt, configuration=exu.ConfigurationType.Current)
-        self.time, self.step = 0.0, 0
-        loads = {}
-        heights = self._rim_heights(*self._state())
-        for i, (name, smp) in enumerate(self.wheel_samples().items()):
-            loads[name] = float(np.sum(smp.normal_force * smp.normal[:, 2]))
-            self.static_rim_height[name] = float(heights[i])
-        return loads
-
-    def _rim_heights(self, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
-        """(n,) height [m] of each rim centre above its rail frame's origin plane (the top
-        of the rails; global z on a plane track), from the contact's poses."""
-        g = self.sampler._rim_gather
-        return self.h.rims.poses_at(q[g], qt[g])[:, W_Z]
-
-    def _set_spin_locks(self, active: bool) -> None:
+    def set_spin_locks(self, active: bool) -> None:
+        """Lock (statics) or free the wheels' spin about their axles."""
         for obj in self._spin_locks:
             self.mbs.SetObjectParameter(obj, "activeConnector", active)
 
-    def _rolling_radii(self, q: np.ndarray) -> dict[str, float]:
-        """Height [m] of each rim centre above its tread contact point (static state ``q``,
-        at rest), from one evaluation of all rims' contacts."""
-        g = self.sampler._rim_gather
-        detail, _ = self.h.rims.details(q[g], np.zeros(g.size))
-        radii = {}
-        for i, name in enumerate(self.h.contacts):
-            z = self._node_pose(self.h.wheels[name].rim_node)[0][2]
-            radii[name] = (float(z - detail[i, 0, D_PZ]) if detail[i, 0, D_ACTIVE] > 0.5
-                           else self.params.wheel_radius)
-        return radii
+    # ---- statics, run, linearisation: trambogie.bogie.simulation, .linear_system ----------
+    @property
+    def simulation(self):
+        """The :class:`~.simulation.Simulation` of this model (made on first use)."""
+        sim = self.__dict__.get("_simulation")
+        if sim is None:
+            from trambogie.bogie.simulation import Simulation  # it imports this module
+            sim = self.__dict__["_simulation"] = Simulation(self)
+        return sim
 
-    def _travelling_velocities(self, radii: dict[str, float]) -> np.ndarray:
-        """ODE2 velocities of rigid forward motion at ``speed``, wheels rolling without
-        longitudinal creepage on their tread contacts (spin v / rolling radius)."""
-        mbs, v = self.mbs, self.speed
-        qt = np.zeros(mbs.systemData.ODE2Size())
-        for node in range(mbs.systemData.NumberOfNodes()):
-            nd = mbs.GetNode(node)
-            idx = mbs.GetNodeODE2Index(node)
-            if nd["nodeType"] == "PointGround" or idx < 0:
-                continue
-            qt[idx] = v
-        q = mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Initial)
-        for name, wheel in self.h.wheels.items():
-            spin = v / radii[name]
-            for node in (wheel.hub_node, wheel.rim_node):
-                idx = mbs.GetNodeODE2Index(node)
-                nd = mbs.GetNode(node)
-                n_rot = 4 if nd["nodeType"] == "RigidBodyEP" else 3
-                rotation = q[idx + 3: idx + 3 + n_rot] + nd["referenceCoordinates"][3:3 + n_rot]
-                axle = self._node_pose(node)[1][:, 1]  # spin about the wheel's own axle
-                qt[idx + 3: idx + 3 + n_rot] = rotation_rates(nd["nodeType"], rotation,
-                                                              spin * axle)
-        return qt
+    def static_equilibrium(self) -> dict[str, float]:
+        """Equilibrium on the straight, then travelling at ``speed``
+        (:meth:`.simulation.Simulation.static_equilibrium`); the wheel loads [N]."""
+        return self.simulation.static_equilibrium()
 
-    # ---- time integration -----------------------------------------------------------------
     def run(self, t_end: float, output_period: float, on_sample: Callable[[dict], None],
             on_progress: Callable[[float], None] | None = None) -> None:
-        """Integrate from the current time to ``t_end`` [s], sampling every ``output_period``.
+        """Integrate to ``t_end`` [s], sampling every ``output_period`` [s]
+        (:meth:`.simulation.Simulation.run`)."""
+        self.simulation.run(t_end, output_period, on_sample, on_progress)
 
-        ``on_sample`` receives :meth:`sample` dicts (the first at the current time) and may
-        raise :class:`StopRun`; guards raise :class:`Derailed`, :class:`NonFinite` and
-        :class:`SolverDiverged` (the samples delivered so far are kept by the caller).
-        """
-        if not t_end > self.time:
-            raise ParameterError(f"model: t_end = {t_end} s must be after the current time "
-                                 f"{self.time} s")
-        heading = abs(self.track.heading(self.track_s(t_end) + 0.5 * self.params.wheelbase))
-        if heading > MAX_HEADING:
-            raise ParameterError(
-                f"model: the track heading reaches {heading:.2f} rad by t_end = {t_end} s; the "
-                f"model's Tait-Bryan angles allow at most {MAX_HEADING} rad of turning "
-                "(shorten t_end or the curve)")
-        if not output_period >= self.step_size:
-            raise ParameterError(f"model: output_period = {output_period} s must be at least "
-                                 f"the step size {self.step_size} s")
-        mbs, sd = self.mbs, self.mbs.systemData
-        stop: list[BaseException] = []
-        first = self.sample()
-        on_sample(first)  # saved before a guard may stop the run on it
-        for guard in self.sample_guards:
-            guard(first)
-        next_sample = [self.time + output_period]
-        tol = 1e-6 * self.step_size  # float slack of the solver's time
-
-        def post_step(mbs_, t):
-            self.step += 1
-            self.time = t
-            try:
-                q, qt = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()
-                self._guards(q, qt)  # every step: the run stops where it trips
-                if t < next_sample[0] - tol:
-                    return True
-                while next_sample[0] <= t + tol:
-                    next_sample[0] += output_period
-                sample = self.sampler.sample(q, qt)
-                on_sample(sample)
-                for guard in self.sample_guards:
-                    guard(sample)
-                if on_progress is not None:
-                    on_progress(t)
-            except BaseException as exc:  # noqa: BLE001 - re-raised after the solver returns
-                stop.append(_as_interrupt(exc))
-                return False
-            return True
-
-        def pre_step(mbs_, t):
-            self._set_traction(t)  # t: the end of the step being solved
-            return True
-
-        mbs.SetPreStepUserFunction(pre_step)
-        mbs.SetPostStepUserFunction(post_step)
-        settings = self._settings(t_end)
-        started = time.perf_counter()
-        # No cyclic garbage collection inside the solver: the user functions allocate small
-        # objects at every call, and the collector's passes over the whole heap cost ~10 %
-        # of the run (measured); reference counting still frees everything they allocate.
-        collecting = gc.isenabled()
-        gc.disable()
-        try:
-            mbs.SolveDynamic(settings)
-        except (exu.ExudynError, RuntimeError) as exc:
-            # SolverError when Newton fails at the minimum step (or a post-step stop above);
-            # ModelError when a user function raised, e.g. on a NaN coordinate
-            if not stop:
-                if _USER_FUNCTION_INTERRUPT.search(str(exc)):  # Ctrl-C inside a user function
-                    raise KeyboardInterrupt from None
-                failure = self._solver_failure(exc)
-                if failure is None:
-                    raise
-                raise failure from None
-        finally:
-            if collecting:
-                gc.enable()
-            mbs.SetPreStepUserFunction(0)
-            mbs.SetPostStepUserFunction(0)
-            self.wall_time = time.perf_counter() - started
-        if stop:
-            raise stop[0]
-        self._continue_from_current()
-
-    def _continue_from_current(self) -> None:
-        """Make the current state the initial state of a following ``run`` or ``modes``."""
-        sd = self.mbs.systemData
-        ct, it = exu.ConfigurationType.Current, exu.ConfigurationType.Initial
-        sd.SetODE2Coordinates(sd.GetODE2Coordinates(configuration=ct), configuration=it)
-        sd.SetODE2Coordinates_t(sd.GetODE2Coordinates_t(configuration=ct), configuration=it)
-        sd.SetAECoordinates(sd.GetAECoordinates(configuration=ct), configuration=it)
-
-    def _guards(self, q: np.ndarray | None = None, qt: np.ndarray | None = None) -> None:
-        """Raise :class:`NonFinite` or :class:`Derailed` if the state (default: the current
-        one) calls for it."""
-        if q is None or qt is None:
-            q, qt = self._state()
-        if not (np.isfinite(q).all() and np.isfinite(qt).all()):
-            quantity = self._non_finite_quantity(q, qt)
-            raise NonFinite(message=f"non-finite state at t = {self.time:.6f} s: {quantity}")
-        if self._rim_height is None:  # (ODE2 index of each rim's z, its reference z)
-            self._rim_height = {name: (self.mbs.GetNodeODE2Index(w.rim_node) + 2,
-                                       self.mbs.GetNode(w.rim_node)["referenceCoordinates"][2])
-                                for name, w in self.h.wheels.items()}
-        # on a plane track without irregularities the rail frame's height is global z
-        plane = self.track.geometry_table[0] == 0.0
-        heights = None if plane else self._rim_heights(q, qt)
-        for i, (name, (index, z_ref)) in enumerate(self._rim_height.items()):
-            z = z_ref + q[index] if plane else heights[i]
-            lift = z - self.static_rim_height.get(name, self.params.wheel_radius)
-            if lift > self.derailment_lift_threshold:
-                raise Derailed(message=f"wheel {name} lifted {lift * 1e3:.5g} mm above its static "
-                               f"height (threshold {self.derailment_lift_threshold * 1e3:.5g} mm) "
-                               f"at t = {self.time:.6f} s")
-
-    def _coordinate_label(self, index: int) -> str:
-        """Body and coordinate of ODE2 coordinate ``index``, e.g. "rim_leading_left y"."""
-        if not hasattr(self, "_labels"):
-            h = self.h
-            nodes = {h.traction_node: "traction", self._body_node(h.carbody): "carbody",
-                     self._body_node(h.frame): "frame"}
-            for a, beam in h.axles.items():
-                for k, node in enumerate(beam.line):
-                    nodes.setdefault(node, f"axle_{a} node {k} of {len(beam.line)}")
-            for w, wheel in h.wheels.items():
-                nodes[wheel.hub_node], nodes[wheel.rim_node] = f"hub_{w}", f"rim_{w}"
-            self._labels: dict[int, str] = {}
-            for node, name in nodes.items():
-                start = self.mbs.GetNodeODE2Index(node)
-                rotation = (("ep0", "ep1", "ep2", "ep3")
-                            if self.mbs.GetNode(node)["nodeType"] == "RigidBodyEP"
-                            else ("rx", "ry", "rz"))
-                for k, coord in enumerate(("x", "y", "z") + rotation):
-                    self._labels[start + k] = f"{name} {coord}"
-        return self._labels.get(index, f"coordinate {index}")
-
-    def _non_finite_quantity(self, q: np.ndarray | None = None,
-                             qt: np.ndarray | None = None) -> str | None:
-        """The first non-finite coordinate or velocity, named (None if all are finite)."""
-        if q is None or qt is None:
-            q, qt = self._state()
-        for what, values in (("position", q), ("velocity", qt)):
-            bad = np.flatnonzero(~np.isfinite(values))
-            if bad.size:
-                return (f"{what} coordinate {self._coordinate_label(int(bad[0]))} = "
-                        f"{values[bad[0]]} ({bad.size} of {values.size} {what} coordinates "
-                        "non-finite)")
-        return None
-
-    def _solver_failure(self, exc: BaseException) -> StopRun | None:
-        """What a failed ``SolveDynamic`` means: :class:`NonFinite` if the state is not
-        finite, :class:`SolverDiverged` if Newton failed, None for any other error (a bug
-        in a user function: the caller re-raises it)."""
-        first = _first_line(exc)
-        quantity = self._non_finite_quantity()
-        if quantity is not None:
-            return NonFinite(message=f"non-finite state after t = {self.time:.6f} s: {quantity} "
-                             f"(the integrator stopped: {first})")
-        if not isinstance(exc, RuntimeError):
-            return None
-        solver = self.mbs.sys.get("dynamicSolver")
-        reason = first
-        if solver is not None:
-            conv, it = solver.conv, solver.it
-            residual = np.asarray(solver.GetSystemResidual())[: solver.GetODE2size()]
-            where = (f", largest at {self._coordinate_label(int(np.argmax(np.abs(residual))))}"
-                     if residual.size and np.all(np.isfinite(residual)) else "")
-            if conv.linearSolverFailed:
-                reason = "the linear solver failed (singular system matrix"
-                if conv.linearSolverCausingRow >= 0:
-                    reason += f", equation of {self._coordinate_label(conv.linearSolverCausingRow)}"
-                reason += ")"
-            elif conv.newtonSolutionDiverged:
-                reason = f"Newton's iteration diverged (residual {conv.residual:.3g}{where})"
-            elif conv.stepReductionFailed:
-                reason = (f"Newton did not converge even at the minimum step "
-                          f"{it.currentStepSize:.3g} s (residual {conv.residual:.3g}{where})")
-        return SolverDiverged(message=f"integrator failed after t = {self.time:.6f} s: {reason}")
+    def linearise(self, state=None):
+        """M, D, K and the named points' maps about ``state`` (default: the current one),
+        :func:`.linear_system.linearise`."""
+        from trambogie.bogie.linear_system import linearise
+        return linearise(self, state)
 
     def modes(self, where: str):
         """Eigen-analysis linearised about the current state (see :mod:`.modes`)."""
         from trambogie.bogie.modes import linearised_modes
         return linearised_modes(self, where)
-
-
-# Exudyn re-raises an exception of a Python user function as ModelError, its text holding
-# "<Type>: <message>" on a line of its own.  A Ctrl-C that lands while a compiled (numba)
-# function runs surfaces as numba's "SystemError: ... returned a result with an exception
-# set" (the pending KeyboardInterrupt is its context); SIGINT is the only asynchronous
-# exception in a run (SIGTERM sets a flag), so that text is an interruption too.
-_NUMBA_INTERRUPTED = "returned a result with an exception set"
-_USER_FUNCTION_INTERRUPT = re.compile(
-    rf"^KeyboardInterrupt\b|{re.escape(_NUMBA_INTERRUPTED)}", re.MULTILINE)
-
-
-def _as_interrupt(exc: BaseException) -> BaseException:
-    """``exc``, or a KeyboardInterrupt if it is one that a compiled call wrapped."""
-    cause = exc
-    while cause is not None:
-        if isinstance(cause, KeyboardInterrupt):
-            return cause
-        cause = cause.__cause__ or cause.__context__
-    if isinstance(exc, SystemError) and _NUMBA_INTERRUPTED in str(exc):
-        return KeyboardInterrupt()
-    return exc
-_PYTHON_ERROR_LINE = re.compile(r"^\w+(Error|Exception): .*$", re.MULTILINE)
-
-
-def _first_line(exc: BaseException) -> str:
-    """One line saying what ``exc`` is: the user function's own error if Exudyn wrapped one."""
-    text = str(exc).strip()
-    inner = _PYTHON_ERROR_LINE.search(text)
-    if isinstance(exc, exu.ModelError) and inner:
-        return f"{inner.group(0)} in a user function"
-    return text.splitlines()[0] if text else type(exc).__name__
 
 
 __all__ = ["BogieModel", "StopRun", "SolverDiverged", "Derailed", "NonFinite", "FlangeClimb",

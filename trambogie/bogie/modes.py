@@ -20,10 +20,17 @@ wheel by r0 θ to the left) are evaluated in every mode between ``LABEL_BAND`` H
 - "rim lateral (minimal mode 2)": a mode whose rim moves alone or against the hub
   (Re(u_A / u_R) <= 0.3): the minimal model's second mode (y_A/y_R ≈ -0.41);
 
-each given to the least damped of its modes whose share u_R² / ω² of the rim's lateral
-receptance at the contact point is at least half the largest share of its kind (the
-leading and trailing axles' in-phase modes come as a near-degenerate pair; the one that
-self-excites is the one that matters).
+each given to the least damped of its modes through which a lateral force at the rim's
+contact point moves the rim easily: a positive receptance modal flexibility 1/m at the
+contact (the in-phase part of the mode's residue, :mod:`trambogie.reduction.receptance`) at
+least 1/``MASS_FACTOR`` of the largest of its kind (the leading and trailing axles'
+in-phase modes come as a near-degenerate pair; the one that self-excites is the one that
+matters).  :func:`select_contact_modes` is that rule, the one rule by which the labels here,
+the cross-check's contact modes (:func:`.crosscheck.leading_inner_modes`) and the sweep's
+axle mode (:mod:`trambogie.sweep.detailed_points`) are chosen.  (Until issue 12 the labels
+here ranked the modes by |u_R|²/ω² of the mass-normalised shape instead, which overstates
+the mass of a mode of this non-proportionally damped, gyroscopic system:
+:mod:`.crosscheck`.)
 
 The labels are meaningful in the curve, where the inner wheel slides in the saturated part
 of its creep characteristic, as in the minimal model.  On the straight every contact is in
@@ -35,17 +42,21 @@ motions that have no counterpart in the minimal model.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
-from threadpoolctl import threadpool_limits
 
-from trambogie.bogie.bodies import rotation_map
+from trambogie.bogie.linear_system import (
+    MAX_REPORTED_HZ,
+    ZERO_MODE_HZ,
+    LinearSystem,
+    inner_leading_wheel,
+    linearise,
+)
+from trambogie.reduction import SecondOrderSystem, decompose
 
 LABEL_BAND = (10.0, 400.0)  # Hz
-MAX_REPORTED_HZ = 400.0
-ZERO_MODE_HZ = 1e-2  # |λ| / 2π below this: a zero eigenvalue (free spin angles), not a mode
 
 
 @dataclass
@@ -62,24 +73,6 @@ class Mode:
                 "label": self.label, "shape": self.shape}
 
 
-def _contact_lateral_rows(model, node: int, psi: float) -> np.ndarray:
-    """Row vector: track-lateral displacement of the wheel's bottom point per δq (full q)."""
-    mbs = model.mbs
-    n = mbs.systemData.ODE2Size()
-    idx = mbs.GetNodeODE2Index(node)
-    row = np.zeros(n)
-    ty = np.array([-math.sin(psi), math.cos(psi), 0.0])
-    tx = np.array([math.cos(psi), math.sin(psi), 0.0])
-    row[idx:idx + 3] = ty
-    nd = mbs.GetNode(node)
-    n_rot = 4 if nd["nodeType"] == "RigidBodyEP" else 3
-    q = mbs.systemData.GetODE2Coordinates()
-    rotation = q[idx + 3: idx + 3 + n_rot] + np.asarray(nd["referenceCoordinates"][3:3 + n_rot])
-    dtheta_global = rotation_map(nd["nodeType"], rotation)  # 3 x n_rot
-    row[idx + 3: idx + 3 + n_rot] = model.params.wheel_radius * (tx @ dtheta_global)
-    return row
-
-
 def _check_where(model, where: str) -> None:
     from trambogie.params import ParameterError
     if where not in ("straight", "curve"):
@@ -93,54 +86,65 @@ def _check_where(model, where: str) -> None:
 
 
 class Linearisation:
-    """M, K, D of ``model`` linearised about its current state (constraint null space,
-    q = basis z) and the rows giving the leading inner wheel's contact-point lateral
-    displacement of the hub (``row_hub``) and the rim (``row_rim``) per z."""
+    """The model's :class:`~.linear_system.LinearSystem` about its current state seen from
+    the leading inner wheel's contact: M, K, D (constraint null space, q = basis z) and the
+    rows giving that wheel's contact-point lateral displacement of the hub (``row_hub``)
+    and the rim (``row_rim``) per z.
 
-    def __init__(self, model) -> None:
+    Parameters
+    ----------
+    model : the bogie model (linearised about its current state unless ``system`` is given).
+    system : a linearisation of ``model`` made already.
+    """
+
+    def __init__(self, model, system: LinearSystem | None = None) -> None:
         self.model = model
-        model._continue_from_current()
-        self.settings = model._settings(model.time)
-        M, K, D, N = self._matrices()
-        self.M, self.K, self.D = M, K, D
-        self.basis = N.T if N.shape[0] == M.shape[0] else N  # (n_full, m)
-        self.inner = f"leading_{model.track.inner_side}"
-        wheel = model.h.wheels[self.inner]
-        centre = model._node_pose(wheel.rim_node)[0]
-        _, _, psi = model.track.project(float(centre[0]), float(centre[1]))
-        self.row_rim = _contact_lateral_rows(model, wheel.rim_node, psi) @ self.basis
-        self.row_hub = _contact_lateral_rows(model, wheel.hub_node, psi) @ self.basis
-
-    def _matrices(self) -> tuple[np.ndarray, ...]:
-        """(M, K, D, N) from Exudyn at the current state and settings."""
-        with threadpool_limits(1):  # see modes()
-            M, K, D, _, N = self.model.mbs.ComputeLinearizedSystem(
-                self.settings, projectIntoConstraintNullspace=True,
-                returnConstraintJacobian=True, returnConstraintNullspace=True)
-        return tuple(np.asarray(x) for x in (M, K, D, N))
+        self.system = linearise(model) if system is None else system
+        self.M, self.K, self.D = self.system.M, self.system.K, self.system.D
+        self.basis, self.settings = self.system.basis, self.system.settings
+        self.inner = inner_leading_wheel(model)
+        self.row_rim = self.system.outputs[f"rim_contact_lateral.{self.inner}"]
+        self.row_hub = self.system.outputs[f"hub_contact_lateral.{self.inner}"]
 
     def modes(self, f_lo: float = 0.0, f_hi: float = MAX_REPORTED_HZ
               ) -> list[tuple[complex, np.ndarray]]:
-        """(λ, mass-normalised z, zᴴ M z = 1) of the oscillatory modes (Im λ > 0) with
-        f_lo <= Im λ / 2π <= f_hi [Hz], by increasing frequency; eigenvalues with
-        |λ| < 2π ZERO_MODE_HZ are the rigid-body coordinates' zero eigenvalues (free spin
-        angles), which the eigensolver returns as round-off pairs, not modes."""
-        M, K, D = self.M, self.K, self.D
-        m = M.shape[0]
-        # One BLAS thread: the dense eigensolver of a few hundred unknowns takes ~40 ms on
-        # one thread and 0.7-2.4 s CPU (4-13 s wall) on OpenBLAS's two threads when the
-        # cores are shared (measured on the 2-core CI machine).
-        with threadpool_limits(1):
-            A = np.block([[np.zeros((m, m)), np.eye(m)],
-                          [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
-            lam, vec = sla.eig(A)
-            keep = [k for k in np.argsort(lam.imag)
-                    if abs(lam[k]) >= 2 * math.pi * ZERO_MODE_HZ and lam[k].imag > 0
-                    and f_lo <= lam[k].imag / (2 * math.pi) <= f_hi]
-            z = vec[:m, keep]
-            modal_mass = np.abs(np.real(np.einsum("ij,ik,kj->j", np.conj(z), M, z)))
-        z = z / np.sqrt(modal_mass)
-        return [(complex(lam[k]), z[:, j]) for j, k in enumerate(keep)]
+        """(λ, mass-normalised z) of the oscillatory modes in [f_lo, f_hi] Hz
+        (:meth:`.linear_system.LinearSystem.modes`)."""
+        return self.system.modes(f_lo, f_hi)
+
+    def driving_point(self, system: LinearSystem | None = None) -> SecondOrderSystem:
+        """The inner rim's lateral driving point (force and displacement at its contact) of
+        ``system`` (default: this linearisation's)."""
+        system = self.system if system is None else system
+        return system.second_order(f"lateral_force.{self.inner}",
+                                   f"rim_contact_lateral.{self.inner}")
+
+    @property
+    def decomposition(self):
+        """Modal decomposition of the inner rim's driving-point lateral receptance (cached)."""
+        if not hasattr(self, "_decomposition"):
+            self._decomposition = decompose(self.driving_point())
+        return self._decomposition
+
+    def inverse_mass(self, lam: complex) -> float:
+        """1/m = Re(2jω R) [1/kg] of the eigenvalue ``lam``: the receptance modal
+        flexibility at the inner rim's contact (:mod:`.crosscheck`)."""
+        pairs = self.decomposition.pairs
+        pair = min(pairs, key=lambda p: abs(p.eigenvalue - lam))
+        if abs(pair.eigenvalue - lam) > 1e-6 * abs(lam):
+            raise RuntimeError(f"linearisation: eigenvalue {lam} not in the decomposition")
+        return pair.inverse_mass
+
+    def eta(self, z: np.ndarray) -> float:
+        """Re(u_A / u_R) of the shape ``z`` at the inner contact (NaN where u_R = 0)."""
+        uR = complex(self.row_rim @ z)
+        return (complex(self.row_hub @ z) / uR).real if uR != 0 else math.nan
+
+    def contact_modes(self, found: Sequence[tuple[complex, np.ndarray]],
+                      band: tuple[float, float]) -> dict[str, int]:
+        """:func:`select_contact_modes` of the modes ``found`` (of :meth:`modes`)."""
+        return select_contact_modes([lam for lam, _ in found], [self.eta(z) for _, z in found],
+                                    [self.inverse_mass(lam) for lam, _ in found], band)
 
 
 def linearised_modes(model, where: str) -> list[Mode]:
@@ -148,16 +152,18 @@ def linearised_modes(model, where: str) -> list[Mode]:
     _check_where(model, where)
     lin = Linearisation(model)
     inner = lin.inner
+    found = lin.modes()
     modes = []
-    for lam, z in lin.modes():
+    for lam, z in found:
         shape = {f"{inner}.hub_contact_lateral": complex(lin.row_hub @ z),
                  f"{inner}.rim_contact_lateral": complex(lin.row_rim @ z)}
         modes.append(Mode(lam.imag / (2 * math.pi), -lam.real / abs(lam), "", shape))
-    _label(modes, inner)
+    for key, index in lin.contact_modes(found, LABEL_BAND).items():
+        modes[index].label = LABELS[key]
     return modes
 
 
-SHARE_FRACTION = 0.5  # a label's candidates: receptance share within this of the largest
+MASS_FACTOR = 2.0  # a kind's candidates: 1/m at least the largest's over this factor
 IN_PHASE = 0.5    # Re(u_A / u_R) at or above: the hub moves with the rim (wheelset lateral)
 RIM_ALONE = 0.3   # Re(u_A / u_R) at or below: the rim moves on its layer (rim lateral)
 # The labels name what moves (in the generic bogie the 47 Hz mode is the whole axlebridge
@@ -165,34 +171,43 @@ RIM_ALONE = 0.3   # Re(u_A / u_R) at or below: the rim moves on its layer (rim l
 # minimal model's two modes it stands for.
 LABEL_WHEELSET = "wheelset lateral (minimal mode 1)"
 LABEL_RIM = "rim lateral (minimal mode 2)"
+AXLE, RIM = "axle", "rim"
+LABELS = {AXLE: LABEL_WHEELSET, RIM: LABEL_RIM}
 
 
-def _label(modes: list[Mode], inner: str) -> None:
-    """Label the two modes that dominate the inner rim's lateral contact receptance.
+def select_contact_modes(eigenvalues: Sequence[complex], eta: Sequence[float],
+                         inverse_mass: Sequence[float], band: tuple[float, float]
+                         ) -> dict[str, int]:
+    """The detailed model's counterparts of the minimal model's two modes (module docstring).
 
-    With mass-normalised shapes a lateral force at the rim's contact point contributes
-    u_R² / ω² to the static receptance of mode ω.  Of the modes in ``LABEL_BAND`` with the
-    hub moving with the rim (Re(u_A/u_R) >= ``IN_PHASE``; minimal model 0.76), those with
-    at least ``SHARE_FRACTION`` of the largest share among them are candidates and the
-    least damped is ``LABEL_WHEELSET``; likewise ``LABEL_RIM`` of the modes with the rim
-    moving alone or against the hub (Re(u_A/u_R) <= ``RIM_ALONE``; minimal model -0.41).
+    Of the modes with damped frequency Im λ / 2π in ``band`` [Hz], "axle" candidates have
+    the hub moving with the rim at the inner contact (η = Re(u_A/u_R) >= ``IN_PHASE``;
+    minimal model 0.76), "rim" candidates the rim moving alone or against the hub
+    (η <= ``RIM_ALONE``; minimal model -0.41).  Of those through which the creep force
+    moves the rim easily - a positive receptance modal flexibility 1/m [1/kg] at the contact
+    of at least the largest candidate's over ``MASS_FACTOR`` - the least damped
+    (ζ = -Re λ / |λ|; the first of equals) is the one that matters.
+
+    Returns {"axle": index, "rim": index} into the inputs, for the kinds found.
     """
-    lo, hi = LABEL_BAND
-    hub_key, rim_key = f"{inner}.hub_contact_lateral", f"{inner}.rim_contact_lateral"
-    band = [md for md in modes if lo <= md.frequency_hz <= hi and abs(md.shape[rim_key]) > 0]
-    groups: dict[str, list[Mode]] = {LABEL_WHEELSET: [], LABEL_RIM: []}
-    for md in band:
-        ratio = (md.shape[hub_key] / md.shape[rim_key]).real
-        label = (LABEL_WHEELSET if ratio >= IN_PHASE else
-                 LABEL_RIM if ratio <= RIM_ALONE else "")
-        if label:
-            groups[label].append(md)
-    for label, group in groups.items():
-        if not group:
+    lo, hi = band
+    candidates: dict[str, list[int]] = {AXLE: [], RIM: []}
+    for i, (lam, e, flex) in enumerate(zip(eigenvalues, eta, inverse_mass, strict=True)):
+        f = lam.imag / (2 * math.pi)
+        if not (lo <= f <= hi and flex > 0 and math.isfinite(flex)):
             continue
-        share = {id(md): abs(md.shape[rim_key]) ** 2 / md.frequency_hz**2 for md in group}
-        largest = max(share.values())
-        # of the modes with a large share, the least damped: the leading and trailing axles'
-        # in-phase modes are a near-degenerate pair and the one that self-excites matters
-        main = [md for md in group if share[id(md)] >= SHARE_FRACTION * largest]
-        min(main, key=lambda md: md.damping_ratio).label = label
+        if e >= IN_PHASE:
+            candidates[AXLE].append(i)
+        elif e <= RIM_ALONE:
+            candidates[RIM].append(i)
+    picked = {}
+    for kind, members in candidates.items():
+        if members:
+            largest = max(inverse_mass[i] for i in members)
+            easy = [i for i in members if inverse_mass[i] >= largest / MASS_FACTOR]
+            picked[kind] = min(easy, key=lambda i: -eigenvalues[i].real / abs(eigenvalues[i]))
+    return picked
+
+
+__all__ = ["LABEL_BAND", "LABEL_RIM", "LABEL_WHEELSET", "Linearisation", "Mode", "ZERO_MODE_HZ",
+           "linearised_modes", "select_contact_modes"]

@@ -8,8 +8,8 @@ This module does the same with our bogie, using the plain library :mod:`trambogi
    (:func:`trambogie.scenario.runner.settled_in_curve`: static equilibrium 5 cm before the
    curve, then the curve entry; default 0.5 s, after which the quasi-static entry transient
    has decayed, see the settle check of :func:`settle_check`).
-2. **Linearisation** (:class:`trambogie.bogie.modes.Linearisation`: Exudyn's M, K, D in the
-   constraint null space, contact forces differentiated numerically) twice: as is, and with
+2. **Linearisation** (:func:`trambogie.bogie.linear_system.linearise`: Exudyn's M, K, D in
+   the constraint null space, contact forces differentiated numerically) twice: as is, and with
    the inner leading contact's velocity dependence removed (its rim velocity frozen,
    :attr:`WheelContact.frozen_velocity`) — "structure only": the minimal model adds that
    contact's creep damping k₂k₃/V₀ itself.  Every other contact keeps its creep forces.
@@ -35,10 +35,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from trambogie.bogie.linear_system import LinearSystem, linearise
 from trambogie.bogie.modes import Linearisation
 from trambogie.reduction import (DEFAULT_BAND_HZ, ChainFit, Identification, ModeGroup,
-                                 ReductionError, SecondOrderSystem, band_grid, chain_from_modes,
-                                 decompose, identify_modes, rank_modes)
+                                 ReductionError, band_grid, chain_from_modes, decompose,
+                                 identify_modes, rank_modes)
 from trambogie.reduction.identify import DEGENERATE_HZ
 
 SETTLE_S = 0.5          # s in the curve before linearising (see settle_check)
@@ -77,7 +78,7 @@ class OperatingPoint:
 
 def _lateral(model, node: int) -> tuple[np.ndarray, float]:
     """Track-lateral unit vector (global) at a node and the track heading there."""
-    pos = model._node_pose(node)[0]
+    pos = model.node_pose(node)[0]
     _, _, psi = model.track.project(float(pos[0]), float(pos[1]))
     return np.array([-math.sin(psi), math.cos(psi), 0.0]), psi
 
@@ -87,7 +88,7 @@ def creep_damping(model, wheel: str) -> float:
     difference over ±``CREEP_DV`` of the rim centre's track-lateral velocity)."""
     contact = model.h.contacts[wheel]
     node = model.h.wheels[wheel].rim_node
-    pos, rot, v, w = model._node_pose(node)
+    pos, rot, v, w = model.node_pose(node)
     ty, _ = _lateral(model, node)
     args = (tuple(map(float, pos)), tuple(map(float, rot[:, 1])))
     wt = tuple(map(float, w))
@@ -111,7 +112,7 @@ def operating_point(model) -> OperatingPoint:
         px, py = (float(x) for x in smp.position[0][:2])
         radius[name] = track.radius_at(track.project(px, py)[1])
     node = model.h.wheels[inner].rim_node
-    v = model._node_pose(node)[2]
+    v = model.node_pose(node)[2]
     _, psi = _lateral(model, node)
     s = model.track_s()
     curvature = abs(track.curvature(s))
@@ -126,17 +127,11 @@ def operating_point(model) -> OperatingPoint:
         outer_flange=bool(s_out.active[1]))
 
 
-def structure_linearisation(model) -> tuple[Linearisation, np.ndarray, np.ndarray]:
-    """(linearisation as is, K and D with the inner leading contact's velocity frozen)."""
+def structure_linearisation(model) -> tuple[Linearisation, LinearSystem]:
+    """(linearisation as is, the linear system with the inner leading contact's velocity
+    frozen: structure only)."""
     lin = Linearisation(model)
-    contact = model.h.contacts[lin.inner]
-    pos, rot, v, w = model._node_pose(model.h.wheels[lin.inner].rim_node)
-    contact.frozen_velocity = (tuple(map(float, v)), tuple(map(float, w)))
-    try:
-        _, K, D, _ = lin._matrices()
-    finally:
-        contact.frozen_velocity = None
-    return lin, K, D
+    return lin, linearise(model, frozen_velocity=[lin.inner])
 
 
 @dataclass(frozen=True)
@@ -179,9 +174,9 @@ def reduce_model(model, band_hz: tuple[float, float] = DEFAULT_BAND_HZ, points: 
                  degenerate_hz: float = DEGENERATE_HZ) -> BogieReduction:
     """Reduce ``model`` (settled in the curve) to the 2-DOF chain (module docstring)."""
     point = operating_point(model)
-    lin, K_s, D_s = structure_linearisation(model)
-    structure = SecondOrderSystem(lin.M, D_s, K_s, lin.row_rim, lin.row_rim)
-    dec = decompose(structure, outputs={"hub": lin.row_hub})
+    lin, frozen = structure_linearisation(model)
+    structure = lin.driving_point(frozen)
+    dec = decompose(structure, outputs={"hub": frozen.outputs[f"hub_contact_lateral.{lin.inner}"]})
     omega = band_grid(*band_hz, points)
     H = dec.receptance(omega)
     check_w = omega[np.linspace(0, omega.size - 1, CHECK_POINTS).astype(int)]
@@ -191,7 +186,7 @@ def reduce_model(model, band_hz: tuple[float, float] = DEFAULT_BAND_HZ, points: 
     exact, exact_groups = rank_modes(list(dec.pairs), band_hz, float(np.max(np.abs(H))),
                                      degenerate_hz, source="exact decomposition")
     ratio = tuple(dec.transfer_ratio("hub", g.members) for g in exact)
-    full = decompose(SecondOrderSystem(lin.M, lin.D, lin.K, lin.row_rim, lin.row_rim))
+    full = decompose(lin.driving_point())
     chain = chain_from_modes(ident.modes[0].mode, ident.modes[1].mode, Omega=point.Omega)
     return BogieReduction(point, ident, exact, tuple(exact_groups), chain, ratio,  # type: ignore[arg-type]
                           _with_creep(full, exact), check, omega, H,

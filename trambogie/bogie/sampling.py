@@ -85,7 +85,7 @@ class StateSampler:
         from trambogie.bogie.axlebridge import NODE_ROTATION
 
         mbs, h = model.mbs, model.h
-        bodies = {"carbody": model._body_node(h.carbody), "frame": model._body_node(h.frame)}
+        bodies = {"carbody": model.body_node(h.carbody), "frame": model.body_node(h.frame)}
         for a, beam in h.axles.items():
             bodies[f"axle_{a}"] = beam.nodes[len(beam.nodes) // 2]
         for w, wheel in h.wheels.items():
@@ -107,8 +107,8 @@ class StateSampler:
             self._cross[a] = np.array(cross)
         frames = []
         for node in nodes:
-            if node in model._frames:
-                frames.append(model._frames[node])
+            if node in model.node_frames:
+                frames.append(model.node_frames[node])
             elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in (
                     bodies["carbody"], bodies["frame"]):
                 frames.append(NODE_ROTATION)  # beam nodes

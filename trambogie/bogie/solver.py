@@ -31,8 +31,15 @@ Presets (``[solver] accuracy``):
   against the reference on the headline and the self-excited scenario by
   tests/test_bogie_speed_accuracy.py (README table).
 
-An explicit ``step_size`` replaces the preset's step; the other keys of ``[solver]``
-(``integrator``, ``spectral_radius``) apply to both presets.
+Every setting is a key of the scenario's ``[solver]`` table (:class:`SolverTable`, with
+unit, check and meaning; ``--set solver.KEY=VALUE``, ``trambogie run --list-parameters``).
+The keys a preset fixes (``PRESET_KEYS``: step, absolute tolerance, contractivity, axle mesh
+and axle model) default to the preset's value (0 or "preset" in a file: "the preset's"); a
+value given explicitly replaces it, whatever the preset.  The other keys have one default
+for both presets.  The static solution (:meth:`SolverSettings.static_exudyn`) has its own
+load steps and Newton tolerances (``static_*``): it starts from the assembled, unloaded
+configuration, gravity ramped over the load steps, and ends at 1e-4 N, far below the dynamic
+run's tolerance, so that the run starts from rest and not from a force imbalance.
 
 This module does not import Exudyn at module level (the scenario layer reads the presets
 without loading it).
@@ -40,77 +47,163 @@ without loading it).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import dataclasses
+from dataclasses import dataclass
+from typing import Any, Literal
 
-
+from trambogie.params import ParameterError, build, param
 from trambogie.time_integration import step_accuracy
 
 ACCURACIES = ("fast", "reference")
 INTEGRATORS = ("generalized_alpha", "trapezoidal")
+PRESET = "preset"  # a string key's "the accuracy preset's value"
+# What each preset fixes (module docstring); every other key has one default.
+PRESETS: dict[str, dict[str, Any]] = {
+    "reference": {"step_size": 1e-4, "absolute_tolerance": 1e-2, "contractivity": 0.5,
+                  "axle_mesh": "uniform", "axle_model": "geometrically_exact"},
+    "fast": {"step_size": 5e-4, "absolute_tolerance": 1.0, "contractivity": 0.2,
+             "axle_mesh": "attachments", "axle_model": "floating_frame"},
+}
+PRESET_KEYS = tuple(PRESETS["reference"])
+DEFAULT_ACCURACY = "fast"
+# integer keys: (low, high) both included
+INTEGER_RANGES = {"max_iterations": (1, 1000), "static_load_steps": (1, 10000),
+                  "static_max_iterations": (1, 1000), "threads": (1, 256)}
 
 
-@dataclass(frozen=True)
-class SolverSettings:
-    """Integrator and Newton settings of a run (SI units; Exudyn names in brackets).
+def _preset_doc(key: str, unit: str = "") -> str:
+    """"(0 or absent: the accuracy preset's, ...)" of a key that a preset fixes."""
+    numeric = isinstance(PRESETS["fast"][key], float)
+    values = ", ".join(f"{PRESETS[a][key]:g}{unit} {a}" if numeric else f"{PRESETS[a][key]!r} {a}"
+                       for a in ACCURACIES)
+    return f"({'0' if numeric else repr(PRESET)} or absent: the accuracy preset's, {values})"
 
-    step_size : integrator step h [s].
-    integrator : "generalized_alpha" or "trapezoidal" (Newmark, no numerical damping).
-    spectral_radius : ρ∞ of the generalized-α method, 0..1 [generalizedAlpha.spectralRadius].
-    relative_tolerance : Newton's residual reduction goal [newton.relativeTolerance].
-    absolute_tolerance : Newton's absolute residual tolerance [N] (Exudyn divides the
-        residual's 2-norm by the number of coordinates) [newton.absoluteTolerance].
-    max_iterations : Newton iterations per step before the step is halved.
-    modified_newton : keep the Jacobian over steps while Newton contracts fast enough.
-    jacobian_every_step : a fresh Jacobian at every step [modifiedNewtonJacUpdatePerStep].
-    minimum_step_factor : the smallest step as a fraction of ``step_size``; the step is
-        halved only where Newton fails (a flange contact closing), then regrows.
-    contractivity : modified Newton takes a new Jacobian when an iteration reduces the
-        residual by less than this factor [newton.modifiedNewtonContractivity].
-    axle_mesh : the axlebridges' beam mesh, "uniform" (``axle_elements`` of the model) or
-        "attachments" (nodes at the hubs, primaries, mid-span and halfway between;
-        :func:`trambogie.bogie.axlebridge.crossbeam_stations`).
-    axle_model : "geometrically_exact" (Exudyn's SE(3) beam elements) or
-        "floating_frame" (linear Timoshenko elements in a frame moving with the axle,
-        compiled: :mod:`trambogie.bogie.axle_kernel`).
-    accuracy : the preset's name ("reference", "fast"), for reports.
-    """
 
-    step_size: float
-    integrator: str = "generalized_alpha"
-    spectral_radius: float = 0.9
-    relative_tolerance: float = 1e-8
-    absolute_tolerance: float = 1e-2
-    max_iterations: int = 12
-    modified_newton: bool = True
-    jacobian_every_step: bool = False
-    minimum_step_factor: float = 1e-3
-    contractivity: float = 0.5
-    axle_mesh: str = "uniform"
-    axle_model: str = "geometrically_exact"
-    accuracy: str = "reference"
+@dataclass(frozen=True, kw_only=True)
+class SolverTable:
+    """The solver keys of a scenario's ``[solver]`` table (SI units; Exudyn's names of the
+    settings in brackets; module docstring for the presets)."""
+
+    accuracy: Literal["fast", "reference"] = param(
+        "solver", "-", "solver preset: 'fast' (h = 5e-4 s, checked against the reference) or "
+        "'reference' (h = 1e-4 s, the verified settings); trambogie/bogie/solver.py",
+        default=DEFAULT_ACCURACY)
+    step_size: float = param(
+        "solver", "s", "integrator step (0: the step of the accuracy preset)", "nonnegative",
+        default=0.0)
+    integrator: Literal["generalized_alpha", "trapezoidal"] = param(
+        "solver", "-", "implicit integrator", default="generalized_alpha")
+    spectral_radius: float = param(
+        "solver", "-", "spectral radius at infinity of the generalized-alpha method",
+        "unit_interval", default=0.9)
+    relative_tolerance: float = param(
+        "solver", "-", "Newton's relative tolerance: the reduction of the residual it aims "
+        "for [newton.relativeTolerance]", "positive", default=1e-8, bounds=(1e-16, 0.1))
+    absolute_tolerance: float = param(
+        "solver", "N", "Newton's absolute tolerance on the residual's 2-norm over the number "
+        f"of coordinates [newton.absoluteTolerance] {_preset_doc('absolute_tolerance', ' N')}",
+        "nonnegative", default=0.0, bounds=(0.0, 1e4))
+    max_iterations: int = param(
+        "solver", "-", "Newton iterations per step before the step is halved "
+        "[newton.maxIterations]", default=12)
+    modified_newton: bool = param(
+        "solver", "-", "Jacobian policy: modified Newton, the Jacobian kept over iterations and "
+        "steps while Newton contracts (false: full Newton, a new Jacobian at every iteration) "
+        "[newton.useModifiedNewton]", default=True)
+    jacobian_every_step: bool = param(
+        "solver", "-", "Jacobian policy of modified Newton: a new Jacobian at the start of every "
+        "step [newton.modifiedNewtonJacUpdatePerStep]", default=False)
+    contractivity: float = param(
+        "solver", "-", "Jacobian update of modified Newton: a new Jacobian when an iteration "
+        "leaves more than this fraction of the previous residual "
+        f"[newton.modifiedNewtonContractivity] {_preset_doc('contractivity')}",
+        "unit_interval", default=0.0)
+    adaptive_step: bool = param(
+        "solver", "-", "halve the step where Newton fails (a flange contact closing), regrow "
+        "it after [timeIntegration.adaptiveStep]", default=True)
+    minimum_step_factor: float = param(
+        "solver", "-", "smallest step as a fraction of step_size; Newton failing there stops "
+        "the run as diverged [timeIntegration.minimumStepSize]", "fraction", default=1e-3)
+    linear_solver: Literal["sparse", "dense"] = param(
+        "solver", "-", "linear solver of Newton's steps: Eigen's sparse LU or dense LU "
+        "[linearSolver.solverType]", default="sparse")
+    threads: int = param(
+        "solver", "-", "solver threads [parallel.numberOfThreads]; with the Python user "
+        "functions of the contacts more than one is slower", default=1)
+    axle_mesh: Literal["preset", "uniform", "attachments"] = param(
+        "solver", "-", "beam mesh of the axlebridges: 'uniform' (axle_elements of the model) or "
+        "'attachments' (nodes at hubs, primaries, mid-span and between; "
+        f"trambogie/bogie/axlebridge.py) {_preset_doc('axle_mesh')}", default=PRESET)
+    axle_model: Literal["preset", "geometrically_exact", "floating_frame"] = param(
+        "solver", "-", "beam model of the axlebridges: Exudyn's geometrically exact elements or "
+        "compiled linear Timoshenko elements in a frame moving with the axle "
+        f"(trambogie/bogie/axle_kernel.py) {_preset_doc('axle_model')}", default=PRESET)
+    static_load_steps: int = param(
+        "solver", "-", "load steps of the static equilibrium, gravity ramped over them "
+        "[staticSolver.numberOfLoadSteps]", default=10)
+    static_relative_tolerance: float = param(
+        "solver", "-", "Newton's relative tolerance of the static equilibrium "
+        "[staticSolver.newton.relativeTolerance]", "positive", default=1e-10,
+        bounds=(1e-16, 0.1))
+    static_absolute_tolerance: float = param(
+        "solver", "N", "Newton's absolute tolerance of the static equilibrium "
+        "[staticSolver.newton.absoluteTolerance]", "positive", default=1e-4, bounds=(1e-14, 1e4))
+    static_max_iterations: int = param(
+        "solver", "-", "Newton iterations per load step of the static equilibrium "
+        "[staticSolver.newton.maxIterations]", default=50)
+
+    def __post_init__(self) -> None:
+        """The keys left to the preset get the preset's values (so that everything
+        downstream, the resolved scenario file included, sees what is run)."""
+        preset = PRESETS.get(self.accuracy)
+        if preset is None:  # built in code with a bad name; a file's is checked by its type
+            raise ParameterError(f"solver: parameter 'accuracy' = {self.accuracy!r} must be one "
+                                 f"of {', '.join(ACCURACIES)}")
+        for key, value in preset.items():
+            if getattr(self, key) in (0.0, PRESET):
+                object.__setattr__(self, key, value)
+
+    def validate_solver(self, source: str) -> None:
+        """The checks a field's own ``check`` cannot make (integer ranges)."""
+        for key, (lo, hi) in INTEGER_RANGES.items():
+            value = getattr(self, key)
+            if not lo <= value <= hi:
+                raise ParameterError(f"{source}: parameter {key!r} = {value!r} must be an "
+                                     f"integer in {lo} .. {hi}")
+
+    def solver_values(self) -> dict[str, Any]:
+        """{key: value} of the solver keys (of this class, not of a subclass)."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(SolverTable)}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolverSettings(SolverTable):
+    """The solver settings of a run (the keys of :class:`SolverTable`, resolved), turned
+    into Exudyn's ``SimulationSettings`` by :meth:`exudyn` and :meth:`static_exudyn`."""
+
+    def validate(self, source: str) -> None:
+        self.validate_solver(source)
 
     @classmethod
     def preset(cls, accuracy: str, **overrides) -> SolverSettings:
-        """The preset ``accuracy`` ("fast" | "reference") with some fields replaced."""
+        """The preset ``accuracy`` ("fast" | "reference") with some keys replaced, each
+        checked as in a scenario file."""
         if accuracy not in PRESETS:
-            raise ValueError(f"solver: accuracy must be one of {', '.join(ACCURACIES)}, "
-                             f"got {accuracy!r}")
-        return replace(PRESETS[accuracy], **overrides)
+            raise ParameterError(f"solver: parameter 'accuracy' = {accuracy!r} must be one of "
+                                 f"{', '.join(ACCURACIES)}")
+        return build(cls, {"solver": {"accuracy": accuracy, **overrides}}, "solver settings")
 
     @classmethod
-    def from_scenario(cls, settings) -> SolverSettings:
-        """From a scenario's parameters (``accuracy``, ``step_size``, ``integrator``,
-        ``spectral_radius`` of :class:`trambogie.scenario.config.ScenarioParams`)."""
-        return cls.preset(settings.accuracy, step_size=settings.step_size,
-                          integrator=settings.integrator,
-                          spectral_radius=settings.spectral_radius)
+    def from_scenario(cls, settings: SolverTable) -> SolverSettings:
+        """The solver keys of a scenario's (resolved) parameters."""
+        return cls(**settings.solver_values())
 
     def as_dict(self) -> dict:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
+        return self.solver_values()
 
     def exudyn(self, start: float, end: float):
         """Exudyn ``SimulationSettings`` for a dynamic solution from ``start`` to ``end`` [s]
-        (also used by the static solution and the linearisation)."""
+        (also used by the linearisation)."""
         import exudyn as exu
 
         s = exu.SimulationSettings()
@@ -119,7 +212,7 @@ class SolverSettings:
         ti.endTime = end
         ti.numberOfSteps = max(1, int(round((end - start) / self.step_size)))
         ti.verboseMode = 0
-        ti.adaptiveStep = True
+        ti.adaptiveStep = self.adaptive_step
         ti.minimumStepSize = self.minimum_step_factor * self.step_size
         newton = ti.newton
         newton.relativeTolerance = self.relative_tolerance
@@ -130,21 +223,27 @@ class SolverSettings:
         newton.modifiedNewtonContractivity = self.contractivity
         ti.generalizedAlpha.spectralRadius = (1.0 if self.integrator == "trapezoidal"
                                               else self.spectral_radius)
+        # consistent initial accelerations: a run starts from a state, not from rest
         ti.generalizedAlpha.computeInitialAccelerations = True
-        s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
-        s.parallel.numberOfThreads = 1  # with Python user functions more threads are slower
+        s.linearSolver.solverType = (exu.LinearSolverType.EigenSparse
+                                     if self.linear_solver == "sparse"
+                                     else exu.LinearSolverType.EigenDense)
+        s.parallel.numberOfThreads = self.threads
         s.solution.file.write = False
         s.show.statistics = False
         return s
 
-
-PRESETS = {
-    "reference": SolverSettings(step_size=1e-4, accuracy="reference"),
-    "fast": SolverSettings(step_size=5e-4, absolute_tolerance=1.0, contractivity=0.2,
-                           axle_mesh="attachments", axle_model="floating_frame",
-                           accuracy="fast"),
-}
-DEFAULT_ACCURACY = "fast"
+    def static_exudyn(self, time: float):
+        """Exudyn ``SimulationSettings`` of the static equilibrium at ``time`` [s] (gravity
+        ramped over ``static_load_steps``)."""
+        s = self.exudyn(time, 0.0)
+        static = s.staticSolver
+        static.numberOfLoadSteps = self.static_load_steps
+        static.newton.relativeTolerance = self.static_relative_tolerance
+        static.newton.absoluteTolerance = self.static_absolute_tolerance
+        static.newton.maxIterations = self.static_max_iterations
+        static.verboseMode = 0
+        return s
 
 
 def integrator_error(frequency_hz: float, step_size: float, spectral_radius: float = 0.9,
@@ -164,8 +263,3 @@ def integrator_error(frequency_hz: float, step_size: float, spectral_radius: flo
     rho = 1.0 if integrator == "trapezoidal" else float(spectral_radius)
     acc = step_accuracy(frequency_hz, step_size, rho)
     return 1.0 / (1.0 + acc.period_error) - 1.0, acc.growth_rate_bias
-
-
-def preset_step(accuracy: str) -> float:
-    """The step [s] of a preset (for a scenario that does not set ``step_size``)."""
-    return SolverSettings.preset(accuracy).step_size

@@ -56,6 +56,8 @@ from typing import Any, Literal
 import numpy as np
 
 from trambogie import resources
+# the solver keys only (no Exudyn): trambogie/bogie/solver.py imports Exudyn where it runs
+from trambogie.bogie.solver import SolverTable
 from trambogie.params import (
     ParameterError,
     build,
@@ -72,8 +74,12 @@ CONTACT_TABLE = "contact"
 
 
 @dataclass(frozen=True, kw_only=True)
-class ScenarioParams:
-    """Parameters of a scenario file; the TOML table of each key is given by ``section``."""
+class ScenarioParams(SolverTable):
+    """Parameters of a scenario file; the TOML table of each key is given by ``section``.
+
+    The ``[solver]`` table's solver keys (integrator, step, tolerances, Jacobian policy,
+    static solution, accuracy preset) are those of
+    :class:`trambogie.bogie.solver.SolverTable`, inherited so that they are declared once."""
 
     name: str = param("", "-", "scenario name (default: the file name without .toml)", default="")
     description: str = param("", "-", "one-line description", default="")
@@ -202,20 +208,8 @@ class ScenarioParams:
                               default=0)
     polygon_bins: int = param("assessment", "-", "circumferential bins of the rim wear",
                               default=720)
-    # [solver]
+    # [solver]: the solver keys of SolverTable (trambogie/bogie/solver.py), and
     t_end: float = param("solver", "s", "simulated duration", "positive")
-    accuracy: Literal["fast", "reference"] = param(
-        "solver", "-", "solver preset: 'fast' (h = 5e-4 s, checked against the reference) or "
-        "'reference' (h = 1e-4 s, the verified settings); trambogie/bogie/solver.py",
-        default="fast")
-    step_size: float = param(
-        "solver", "s", "integrator step (0: the step of the accuracy preset)", "nonnegative",
-        default=0.0)
-    integrator: Literal["generalized_alpha", "trapezoidal"] = param(
-        "solver", "-", "implicit integrator", default="generalized_alpha")
-    spectral_radius: float = param(
-        "solver", "-", "spectral radius at infinity of the generalized-alpha method",
-        "unit_interval", default=0.9)
     derailment_lift_threshold: float = param(
         "solver", "m", "wheel lift above the rail that stops the run as derailed", "positive",
         default=0.01)
@@ -244,11 +238,6 @@ class ScenarioParams:
     f_max: float = param("analysis", "Hz", "upper end of the vibration frequency band",
                          "positive", default=400.0)
 
-    def __post_init__(self) -> None:
-        if self.step_size == 0.0:  # the preset's step, so that everything downstream sees it
-            from trambogie.bogie.solver import preset_step
-            object.__setattr__(self, "step_size", preset_step(self.accuracy))
-
     @property
     def spectral_radius_used(self) -> float:
         """ρ∞ of the integrator as run: 1 for the trapezoidal rule."""
@@ -263,6 +252,7 @@ class ScenarioParams:
         def fail(key: str, msg: str) -> None:
             raise ParameterError(f"{source}: parameter {key!r} = {getattr(self, key)!r} {msg}")
 
+        self.validate_solver(source)
         refusal, _ = step_check(self.step_size, self.spectral_radius_used, self.f_min,
                                 self.f_max)
         if refusal:

@@ -38,8 +38,9 @@ Self-excitation (map 2): the same steady state, linearised with
 the least-damped mode between ``f_min`` and ``f_max`` (growth rate Re λ [1/s], damped
 frequency, polygon order (24) f π D / V on the inner leading wheel, V its rolling speed)
 and the "axle" mode, the minimal model's mode 1 as
-:func:`trambogie.bogie.crosscheck.leading_inner_modes` picks it (hub moving with the rim at
-the inner contact, easily moved by the creep force there, the least damped of those), with
+:func:`trambogie.bogie.crosscheck.pick_modes` picks it from the same modes (hub moving with
+the rim at the inner contact, easily moved by the creep force there, the least damped of
+those: :func:`trambogie.bogie.modes.select_contact_modes`), with
 its modal mass at the contact and the damping the inner leading contact contributes to it,
 d_c [N s/m].  The minimal model at
 the same point (map 3, :func:`trambogie.sweep.minimal_points.minimal_at_operating_point`)
@@ -383,31 +384,15 @@ def linear_outputs(model, scenario, curving: dict[str, Any],
     out = _mode_record("", lam, lin, z, V, D)
     out["unstable_modes"] = sum(1 for m in found if m[0].real > 0)
     out["self_excited_linear"] = lam.real > 0
-    axle = _axle_mode(model, found, (options.f_min, options.f_max))
+    axle = crosscheck.pick_modes(lin, (options.f_min, options.f_max), found).get("axle")
     out["axle_inner_contact_damping_Ns_per_m"] = math.nan
     if axle is not None:
-        lam_a, z_a = axle
+        _, lam_a, z_a = axle
         out.update(_mode_record("axle_", lam_a, lin, z_a, V, D))
         element = f"contact_{lin.inner}"
         out["axle_inner_contact_damping_Ns_per_m"] = lin.budget(lam_a, z_a, [element])[element]
     out["effective_creep_gradient_N"] = out["axle_inner_contact_damping_Ns_per_m"] * V
     return out
-
-
-def _axle_mode(model, found: list, band: tuple[float, float]):
-    """(λ, z) of the detailed model's counterpart of the minimal model's mode 1, as
-    :func:`trambogie.bogie.crosscheck.leading_inner_modes` picks it (its eigenvalue matched
-    among ``found``, the same state's modes); None if it finds none."""
-    picked = bogie_module("crosscheck").leading_inner_modes(model, with_budget=False,
-                                                            band=band).get("axle")
-    if picked is None:
-        return None
-    def distance(m) -> float:
-        lam = m[0]
-        return (abs(lam.imag / (2.0 * math.pi) - picked.frequency_hz) / picked.frequency_hz
-                + abs(-lam.real / abs(lam) - picked.damping_ratio))
-    best = min(found, key=distance)
-    return best if distance(best) < 1e-6 else None
 
 
 def minimal_outputs(scenario, curving: dict[str, Any], linear: dict[str, Any] | None,
