@@ -250,7 +250,7 @@ def test_ctrl_c_inside_a_compiled_call_is_an_interruption():
     # A SIGINT that lands while a numba function runs surfaces as numba's SystemError
     # "... returned a result with an exception set" with the KeyboardInterrupt as its
     # context (seen in a loaded test run); the run must still end as "interrupted".
-    from trambogie.bogie.model import _USER_FUNCTION_INTERRUPT, _as_interrupt
+    from trambogie.bogie.simulation import _USER_FUNCTION_INTERRUPT, _as_interrupt
 
     try:
         try:

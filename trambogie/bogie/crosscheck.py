@@ -148,7 +148,7 @@ def damping_elements(model) -> list[str]:
     return names + ["secondary", "traction"]
 
 
-def pick_modes(lin: Linearisation, band: tuple[float, float] = (20.0, 200.0),
+def pick_modes(lin: Linearisation, band: tuple[float, float] = modes_module.CONTACT_MODE_BAND,
                found: list[tuple[complex, np.ndarray]] | None = None
                ) -> dict[str, tuple[ContactMode, complex, np.ndarray]]:
     """{"axle" | "rim": (contact mode, λ, z)}: the detailed model's counterparts of the
@@ -164,7 +164,7 @@ def pick_modes(lin: Linearisation, band: tuple[float, float] = (20.0, 200.0),
 
 
 def leading_inner_modes(model, with_budget: bool = True,
-                        band: tuple[float, float] = (20.0, 200.0),
+                        band: tuple[float, float] = modes_module.CONTACT_MODE_BAND,
                         lin: Linearisation | None = None) -> dict[str, ContactMode]:
     """The detailed model's counterparts of the minimal model's two modes (:func:`pick_modes`),
     with their damping budgets if ``with_budget``; ``lin``: a linearisation of ``model`` at

@@ -11,7 +11,11 @@ Labels (the two lateral modes of the minimal model, spec eqs. (1)-(2)): for the 
 inner wheel the lateral displacement of the contact point of the hub,
 u_A = δy_hub + r0 δθ_x,hub, and of the rim, u_R = δy_rim + r0 δθ_x,rim (track-lateral y,
 rotation about the track tangent; a rotation θ about the tangent moves the bottom of the
-wheel by r0 θ to the left) are evaluated in every mode between ``LABEL_BAND`` Hz:
+wheel by r0 θ to the left) are evaluated in every mode between ``CONTACT_MODE_BAND`` Hz
+(20-200 Hz: the minimal model's two modes, 48.3 and 118.3 Hz with Table 1, and a factor of
+about two either side; a mode outside it is neither of them, whatever it does at the
+contact - in the reference model 0.3 s into the R = 25 m curve an in-phase mode at 214 Hz,
+10 % damped, moves the inner rim 2.8 times as easily as the 48 Hz wheelset mode):
 
 - "wheelset lateral (minimal mode 1)": a mode whose hub moves with the rim
   (Re(u_A / u_R) >= 0.5): the minimal model's first mode (y_A/y_R ≈ 0.76 with Table 1;
@@ -28,9 +32,10 @@ in-phase modes come as a near-degenerate pair; the one that self-excites is the 
 matters).  :func:`select_contact_modes` is that rule, the one rule by which the labels here,
 the cross-check's contact modes (:func:`.crosscheck.leading_inner_modes`) and the sweep's
 axle mode (:mod:`trambogie.sweep.detailed_points`) are chosen.  (Until issue 12 the labels
-here ranked the modes by |u_R|²/ω² of the mass-normalised shape instead, which overstates
-the mass of a mode of this non-proportionally damped, gyroscopic system:
-:mod:`.crosscheck`.)
+here ranked the modes by |u_R|²/ω² of the mass-normalised shape over 10-400 Hz instead;
+1/|u_R|² overstates the mass of a mode of this non-proportionally damped, gyroscopic
+system, :mod:`.crosscheck`.  Both rules give the same two modes in the headline and the
+reference curve states, tests/test_bogie_curve.py, tests/test_scenario_cli.py.)
 
 The labels are meaningful in the curve, where the inner wheel slides in the saturated part
 of its creep characteristic, as in the minimal model.  On the straight every contact is in
@@ -56,7 +61,7 @@ from trambogie.bogie.linear_system import (
 )
 from trambogie.reduction import SecondOrderSystem, decompose
 
-LABEL_BAND = (10.0, 400.0)  # Hz
+CONTACT_MODE_BAND = (20.0, 200.0)  # Hz (module docstring)
 
 
 @dataclass
@@ -158,7 +163,7 @@ def linearised_modes(model, where: str) -> list[Mode]:
         shape = {f"{inner}.hub_contact_lateral": complex(lin.row_hub @ z),
                  f"{inner}.rim_contact_lateral": complex(lin.row_rim @ z)}
         modes.append(Mode(lam.imag / (2 * math.pi), -lam.real / abs(lam), "", shape))
-    for key, index in lin.contact_modes(found, LABEL_BAND).items():
+    for key, index in lin.contact_modes(found, CONTACT_MODE_BAND).items():
         modes[index].label = LABELS[key]
     return modes
 
@@ -209,5 +214,5 @@ def select_contact_modes(eigenvalues: Sequence[complex], eta: Sequence[float],
     return picked
 
 
-__all__ = ["LABEL_BAND", "LABEL_RIM", "LABEL_WHEELSET", "Linearisation", "Mode", "ZERO_MODE_HZ",
+__all__ = ["CONTACT_MODE_BAND", "LABEL_RIM", "LABEL_WHEELSET", "Linearisation", "Mode", "ZERO_MODE_HZ",
            "linearised_modes", "select_contact_modes"]
