@@ -6,6 +6,8 @@ of :mod:`.axle_kernel`), :mod:`.suspension` (bushings), :mod:`.wheel` (hub, rim 
 resilient layer), :mod:`.contact_force` (wheel-rail contact; its compiled chain in
 :mod:`.contact_kernel`), :mod:`.compiled_forces` (the compiled forces as one Exudyn object),
 :mod:`.solver` (solver settings and their presets), :mod:`.sampling` (results samples from
-the state vector), :mod:`.model` (:class:`~.model.BogieModel` assembly, run, guards) and
-:mod:`.modes` (linearised eigen-analysis).
+the state vector), :mod:`.model` (:class:`~.model.BogieModel` assembly and state access),
+:mod:`.simulation` (static equilibrium, run loop, guards), :mod:`.linear_system` (the public
+linearisation: M, D, K and the named points' maps) and :mod:`.modes` (linearised
+eigen-analysis).
 """
