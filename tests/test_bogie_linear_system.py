@@ -81,8 +81,9 @@ def test_the_rim_contact_maps_have_the_rims_inertance(straight_model):
         b = lin.inputs[f"lateral_force.{wheel}"]
         c = lin.outputs[f"rim_contact_lateral.{wheel}"]
         np.testing.assert_array_equal(b, c)  # collocated: b = c^T by virtual work
-        # on the straight the tangent is normal to the wheel's spin axis up to the static
-        # camber (~1e-3 rad), which changes r0^2/I by its square: 1e-6
+        # I about the tangent is the radial one while the tangent is normal to the spin
+        # axis: a yaw a of the wheel against the track mixes in the spin inertia by sin^2 a,
+        # nil on the straight (1e-6: the static solution's tolerance, not an approximation)
         assert c @ np.linalg.solve(lin.M, b) == pytest.approx(expected, rel=1e-6), wheel
         assert lin.second_order(f"lateral_force.{wheel}",
                                 f"rim_contact_lateral.{wheel}").b is b
