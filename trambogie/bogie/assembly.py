@@ -195,8 +195,8 @@ def body_nodes(model) -> dict[str, int]:
     """{body name: node} of a built model: car bodies, frames, axlebridges (their
     crossbeam's mid node), then per wheel its hub and rim (resilient) or its one body."""
     h, vehicle = model.h, model.vehicle
-    out = {name: model._body_node(b) for name, b in h.carbodies.items()}
-    out.update({names.frame_name(name): model._body_node(b) for name, b in h.frames.items()})
+    out = {name: model.body_node(b) for name, b in h.carbodies.items()}
+    out.update({names.frame_name(name): model.body_node(b) for name, b in h.frames.items()})
     out.update({name: beam.nodes[len(beam.nodes) // 2] for name, beam in h.axles.items()})
     for axle in vehicle.axles:
         for w in axle.wheel_names:

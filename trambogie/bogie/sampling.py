@@ -105,8 +105,8 @@ class StateSampler:
             self._cross[a] = np.array(cross)
         frames = []
         for node in nodes:
-            if node in model._frames:
-                frames.append(model._frames[node])
+            if node in model.node_frames:
+                frames.append(model.node_frames[node])
             elif mbs.GetNode(node)["nodeType"] == "RigidBodyRxyz" and node not in rigid:
                 frames.append(NODE_ROTATION)  # beam nodes
             else:
