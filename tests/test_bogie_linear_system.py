@@ -74,13 +74,14 @@ def straight_model():
 def test_the_rim_contact_maps_have_the_rims_inertance(straight_model):
     model = straight_model
     lin = model.linearise()
-    p = model.params
-    expected = 1.0 / p.rim_mass + p.wheel_radius**2 / p.rim_inertia[0]
+    wheel_of = {w: axle.wheel.params for axle in model.vehicle.axles for w in axle.wheel_names}
     assert set(lin.inputs) == {f"lateral_force.{w}" for w in model.wheel_names}
     for wheel in model.wheel_names:
         b = lin.inputs[f"lateral_force.{wheel}"]
         c = lin.outputs[f"rim_contact_lateral.{wheel}"]
         np.testing.assert_array_equal(b, c)  # collocated: b = c^T by virtual work
+        p = wheel_of[wheel]
+        expected = 1.0 / p.rim_mass + p.radius**2 / p.rim_inertia[0]
         # I about the tangent is the radial one while the tangent is normal to the spin
         # axis: a yaw a of the wheel against the track mixes in the spin inertia by sin^2 a,
         # nil on the straight (1e-6: the static solution's tolerance, not an approximation)
@@ -90,11 +91,11 @@ def test_the_rim_contact_maps_have_the_rims_inertance(straight_model):
     n_full, m = lin.basis.shape
     assert m == lin.size == lin.K.shape[0] == lin.D.shape[0]
     assert len(lin.coordinate_labels) == n_full and len(lin.labels) == m
-    assert "rim_leading_left y" in lin.coordinate_labels
-    A, B, C, names = lin.state_space(["lateral_force.leading_left"],
-                                     ["rim_contact_lateral.leading_left"])
-    assert names == ["rim_contact_lateral.leading_left",
-                     "rim_contact_lateral.leading_left_velocity"]
+    assert "bogie1.axle1.left.rim y" in lin.coordinate_labels
+    A, B, C, names = lin.state_space(["lateral_force.bogie1.axle1.left"],
+                                     ["rim_contact_lateral.bogie1.axle1.left"])
+    assert names == ["rim_contact_lateral.bogie1.axle1.left",
+                     "rim_contact_lateral.bogie1.axle1.left_velocity"]
     assert A.shape == (2 * m, 2 * m) and B.shape == (2 * m, 1) and C.shape == (2, 2 * m)
     # the velocity output is the displacement row on the velocities
     np.testing.assert_array_equal(C[1, m:], C[0, :m])
