@@ -273,7 +273,8 @@ def test_real_run_blueprint_shows_logged_entities(tmp_path_factory, real_run):
 
 def test_real_run_wheels_drawn_with_the_models_radius(real_run):
     out, rec = real_run
-    radius = tomllib.loads((out / "model.toml").read_text())["geometry"]["wheel_radius"]
+    model = tomllib.loads((out / "model.toml").read_text())  # the vehicle format (issue 12)
+    radius = model["bogie"][0]["axle"][0]["wheel"]["radius"]["value"]
     drawn = rec["/world/bodies/bogie1.axle1.left.rim"]["static"]["Cylinders3D:radii"]
     assert drawn[0] == pytest.approx(radius, rel=1e-7)  # float32
 

@@ -39,6 +39,8 @@ from the run's resolved ``model.toml`` when the results directory has one
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import rerun as rr
 from scipy.spatial.transform import Rotation
@@ -198,18 +200,40 @@ def spin_axis_index(run: Run, name: str) -> int:
     return int(np.argmax(np.abs(R0.T @ _axle_direction(run, wheel))))
 
 
+def _plain(value: Any) -> Any:
+    """A model file's value: bare, or the ``value`` of ``{value, unit, source}``."""
+    return value.get("value") if isinstance(value, dict) else value
+
+
+def _drawn_sizes(model: dict) -> tuple[Any, Any, Any]:
+    """(wheel radius, wheelbase, wheel spacing) of the leading bogie from a run's resolved
+    ``model.toml``: the vehicle format (docs/model-format.md), else the flat keys of results
+    written before issue 12; None where the file does not say."""
+    bogies = model.get("bogie") if isinstance(model, dict) else None
+    if isinstance(bogies, list) and bogies and isinstance(bogies[0].get("axle"), list):
+        axles = bogies[0]["axle"]
+        first = axles[0]
+        radius = _plain(first.get("wheel", {}).get("radius"))
+        positions = [_plain(a.get("position")) for a in axles]
+        base = (max(positions) - min(positions)
+                if all(isinstance(x, (int, float)) for x in positions) and len(axles) > 1
+                else None)
+        return radius, base, _plain(first.get("wheel_spacing"))
+    return (find_key(model, "wheel_radius"), find_key(model, "wheelbase"),
+            find_key(model, "wheel_spacing"))
+
+
 def geometry(run: Run) -> tuple[dict, dict]:
     """(HALF_SIZES, CYLINDERS) for drawing, sized from the run's ``model.toml`` if there.
 
-    Rim radius = ``wheel_radius``; the frame spans ``wheelbase`` (+ 0.25 m each end) and
-    reaches to 0.12 m inside the wheels (``wheel_spacing``).
+    Rim radius = the leading axle's wheel radius; the frame spans the leading bogie's
+    wheelbase (+ 0.25 m each end) and reaches to 0.12 m inside the wheels (wheel spacing).
     """
     half, cyl = dict(HALF_SIZES), dict(CYLINDERS)
-    radius = find_key(run.model, "wheel_radius")
+    radius, base, spacing = _drawn_sizes(run.model)
     if isinstance(radius, (int, float)) and radius > 0:
         cyl["rim"] = (float(radius), CYLINDERS["rim"][1])
         cyl["hub"] = (HUB_TO_RIM_RADIUS * float(radius), CYLINDERS["hub"][1])
-    base, spacing = find_key(run.model, "wheelbase"), find_key(run.model, "wheel_spacing")
     if isinstance(base, (int, float)) and isinstance(spacing, (int, float)):
         half["frame"] = (0.5 * base + 0.25, max(0.5 * spacing - 0.12, 0.1), 0.12)
     return half, cyl
