@@ -115,7 +115,8 @@ def test_zero_creepage_and_zero_load():
 
 
 def test_matches_one_dimensional_law_of_minimal_model():
-    """Pure lateral creepage: same force as trambogie.creep.polach_force (1-D law).
+    """Pure lateral creepage: same force as trambogie.creep.polach_force (1-D law), in the
+    same sign convention (force on the wheel by the rail).
 
     The 1-D law is written with C [N/m^3]: ε = (2/3) C π a² b ν/(Q μ); the general method
     with the creep stiffness k22 = G a b C22 has ε = (π/4) k22 s/(Q μ), so both agree for
@@ -132,4 +133,4 @@ def test_matches_one_dimensional_law_of_minimal_model():
             fx, fy, _ = polach_stiff_nb(p.FN, p.a, p.b, k22, k22, 0.0, 0.0, nu, 0.0, V0,
                                         p.mu0, p.A, p.B, kA, kS)
             assert fx == 0.0
-            assert -fy == pytest.approx(float(F1), rel=1e-12)
+            assert fy == pytest.approx(float(F1), rel=1e-12)

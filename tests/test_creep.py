@@ -1,5 +1,11 @@
-"""Properties of the 1-D creep force laws (trambogie.creep) and the minimal steady state."""
+"""Properties of the 1-D creep force laws (trambogie.creep) and the minimal steady state.
 
+The laws are taken as the minimal model uses them, the paper's F_y(ν_y) (sign of ν_y) of
+:func:`trambogie.minimal.laws.lateral_law`; that it is minus trambogie.creep's force on the
+wheel is checked once, in test_creep_returns_the_force_on_the_wheel.
+"""
+
+import dataclasses
 import math
 
 import numpy as np
@@ -26,16 +32,36 @@ factors = st.tuples(st.floats(0.05, 1.0), st.floats(0.05, 1.0)).map(lambda t: (m
 
 
 def polach(nu, kA=P.kA, kS=P.kS, A=P.A):
-    return polach_force(nu, P.FN, V0, P.mu0, A, P.B, P.C, P.a, P.b, kA, kS)
+    return lateral_law(dataclasses.replace(P, kA=kA, kS=kS, A=A), "polach")(nu, V0)
 
 
 def bilinear(nu):
-    return bilinear_force(nu, P.FN, P.k1, P.k2, P.k3)
+    return lateral_law(P, "bilinear")(nu, V0)
+
+
+def smoothed_bilinear(nu, width):
+    return lateral_law(P, "bilinear_smooth", width)(nu, V0)
+
+
+@pytest.mark.parametrize("nu", [-0.2, -0.04, -1e-4, 1e-4, 0.003, 0.04])
+def test_creep_returns_the_force_on_the_wheel(nu):
+    """trambogie.creep: the force by the rail on the wheel opposes the creepage, and the
+    paper's F_y (force on the rail) is its opposite (exact negation)."""
+    for on_wheel, name, extra in (
+            (bilinear_force(nu, P.FN, P.k1, P.k2, P.k3), "bilinear", ()),
+            (smoothed_bilinear_force(nu, P.FN, P.k1, P.k2, P.k3, 1e-3), "bilinear_smooth",
+             (1e-3,)),
+            (polach_force(nu, P.FN, V0, P.mu0, P.A, P.B, P.C, P.a, P.b, P.kA, P.kS), "polach",
+             ())):
+        F, dF = on_wheel
+        Fy, dFy = lateral_law(P, name, *extra)(nu, V0)
+        assert np.sign(F) == -np.sign(nu)
+        assert (F, dF) == (-Fy, -dFy)
 
 
 @given(creepage)
 def test_odd_symmetry(nu):
-    for law in (bilinear, polach, lambda n: smoothed_bilinear_force(n, P.FN, P.k1, P.k2, P.k3, 1e-3)):
+    for law in (bilinear, polach, lambda n: smoothed_bilinear(n, 1e-3)):
         f_pos, d_pos = law(nu)
         f_neg, d_neg = law(-nu)
         assert f_neg == pytest.approx(-f_pos, abs=1e-9)
@@ -88,7 +114,7 @@ def test_bilinear_gradients_equal_finite_difference(nu):
     if abs(x - 1) < 1e-5:
         return  # the kink itself
     assert bilinear(nu)[1] == pytest.approx(central_difference(bilinear, nu, h), rel=1e-5)
-    smooth = lambda n: smoothed_bilinear_force(n, P.FN, P.k1, P.k2, P.k3, 5e-4)
+    smooth = lambda n: smoothed_bilinear(n, 5e-4)
     assert smooth(nu)[1] == pytest.approx(central_difference(smooth, nu, h), rel=1e-5, abs=1.0)
 
 
@@ -96,8 +122,8 @@ def test_smoothed_bilinear_tends_to_bilinear():
     nu = np.linspace(-0.1, 0.1, 4001)
     exact = bilinear(nu)[0]
     for width in (1e-3, 1e-4, 1e-5):
-        smooth = smoothed_bilinear_force(nu, P.FN, P.k1, P.k2, P.k3, width)[0]
-        at_kink = smoothed_bilinear_force(P.nu_yc, P.FN, P.k1, P.k2, P.k3, width)[0]
+        smooth = smoothed_bilinear(nu, width)[0]
+        at_kink = smoothed_bilinear(P.nu_yc, width)[0]
         w = width * P.k3 / P.FN  # width in normalised creepage
         bound = width * (P.k1 - P.k2) * P.k3 * math.log(2)
         # deviation at the kink: F_N (k1 - k2) [w ln 2 - w ln(1 + exp(-2/w))], the second
@@ -123,7 +149,7 @@ def test_polach_fit_consistent_with_table_1():
     fit's anchors it was fitted to."""
     s = steady_state(P, "polach")
     nu = np.linspace(1e-5, 0.05, 50001)
-    F = polach_force(nu, P.FN, s.V0, P.mu0, P.A, P.B, P.C, P.a, P.b, P.kA, P.kS)[0]
+    F = lateral_law(P, "polach")(nu, s.V0)[0]
     assert nu[np.argmax(F)] == pytest.approx(P.nu_yc, rel=0.05)   # peak near nu_yc
     assert F.max() == pytest.approx(P.FN * P.k1, rel=0.01)        # peak value ~ FN k1
     assert s.dFy0 == pytest.approx(P.k2 * P.k3, rel=0.01)         # falling gradient at 0.04

@@ -29,8 +29,8 @@ def energy_by_quadrature(eta, eps, amp, omega, p=P, s=S0):
         vR = amp * omega * math.cos(omega * t)
         vA = amp * eta * omega * math.cos(omega * t + eps)
         nu = (vR - s.Vc) / s.V0  # eq. (3)
-        Fy = float(bilinear_force(nu, p.FN, p.k1, p.k2, p.k3)[0])
-        return -Fy * vR - p.dR * (vR - vA) ** 2 - p.dA * vA**2
+        F_rim = float(bilinear_force(nu, p.FN, p.k1, p.k2, p.k3)[0])  # by the rail: −F_y
+        return F_rim * vR - p.dR * (vR - vA) ** 2 - p.dA * vA**2
 
     period = 2 * math.pi / omega
     # absolute tolerance 1e-11 of the work of the mean force, which nearly cancels over a cycle

@@ -86,8 +86,8 @@ def single_mode_cycle_energy(p, modal, i, a):
     def power(t):
         vR = -a * math.cos(w * t)
         nu = (vR - s.Vc) / s.V0
-        Fy = float(bilinear_force(nu, p.FN, p.k1, p.k2, p.k3)[0])
-        return -Fy * vR - modal.damping[i] * vR * vR / kF
+        F_rim = float(bilinear_force(nu, p.FN, p.k1, p.k2, p.k3)[0])  # by the rail: −F_y
+        return F_rim * vR - modal.damping[i] * vR * vR / kF
 
     tau = 2 * math.pi / w
     cosx = (s.V0 * p.nu_yc + s.Vc) / -a

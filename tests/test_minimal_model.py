@@ -75,15 +75,16 @@ def test_compiled_kernel_equals_numpy_path(dx, law_index):
 
 
 def test_rhs_is_eq_1_2_written_out():
-    """Independent transcription of (1)-(2) for one state (bilinear law of trambogie.creep)."""
+    """Independent transcription of (1)-(2) for one state (bilinear law of trambogie.creep,
+    which returns the force on the rim by the rail, F = −F_y)."""
     m = build_model(P, "bilinear")
     p, s = P, m.steady
     yA, yR, vA, vR = m.x0 + [1e-4, -2e-4, 0.05, -0.08]
     W2 = p.Omega**2
     rc = p.rC * np.cos(p.gamma)
-    F, _ = bilinear_force((vR - s.Vc) / s.V0, p.FN, p.k1, p.k2, p.k3)
+    F, _ = bilinear_force((vR - s.Vc) / s.V0, p.FN, p.k1, p.k2, p.k3)  # on the rim: −F_y
     aA = (-p.cA * (yA - p.l) - p.dA * vA + p.cR * (yR - yA) + p.dR * (vR - vA)) / p.mA
-    aR = (-p.cR * (yR - yA) - p.dR * (vR - vA) - F) / p.mR
+    aR = (-p.cR * (yR - yA) - p.dR * (vR - vA) + F) / p.mR
     expected = [vA, vR, aA - W2 * rc + W2 * yA, aR - W2 * rc + W2 * yR]
     assert np.allclose(m.rhs([yA, yR, vA, vR]), expected, rtol=1e-12, atol=1e-9)
 

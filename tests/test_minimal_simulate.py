@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from trambogie.cli import main
-from trambogie.creep import polach_force
+from trambogie.minimal.laws import lateral_law
 from trambogie.minimal.model import build_model, integrate_rk4
 from trambogie.minimal.params import load_minimal
 from trambogie.minimal.simulate import TIMESERIES_KEYS, save, simulate
@@ -40,7 +40,7 @@ def falling_gradient(p, law):
         return p.k2 * p.k3
     V0 = build_model(p, law).steady.V0
     nu0 = -np.sin(p.gamma)
-    return float(polach_force(nu0, p.FN, V0, p.mu0, p.A, p.B, p.C, p.a, p.b, p.kA, p.kS)[1])
+    return float(lateral_law(p, "polach")(nu0, V0)[1])
 
 
 @pytest.mark.parametrize(

@@ -37,8 +37,9 @@ import pytest
 import rerun.chunk as rc
 from scipy.spatial.transform import Rotation
 
-from trambogie.cli import UserError, main
+from trambogie.cli import main
 from trambogie.creep import bilinear_force
+from trambogie.errors import UserError
 from trambogie.minimal.modal import limit_cycle_prediction
 from trambogie.minimal.params import load_minimal
 from trambogie.minimal.simulate import DEFAULT_OUTPUT_STEP, DEFAULT_STEP, save, simulate
@@ -187,7 +188,7 @@ def kinematic_sample(track: Track, t: float, i: int) -> dict:
             creep = np.zeros((3, 3))
             creep[0, 1] = nu
             force = np.zeros((3, 3))
-            force[0] = [800.0, -bilinear_force(nu, 35e3, 0.345, -0.0033, 5.8333e6)[0], 0.0]
+            force[0] = [800.0, bilinear_force(nu, 35e3, 0.345, -0.0033, 5.8333e6)[0], 0.0]
             sample[f"contact.{wheel}.creepage"] = creep * active[:, None]
             sample[f"contact.{wheel}.creep_force"] = force * active[:, None]
             sample[f"contact.{wheel}.lateral_position_rail"] = np.zeros(3)
@@ -429,7 +430,7 @@ def test_minimal_characteristic_is_the_run_law_in_the_logged_scaling(minimal_run
     F, _ = bilinear_force(nu, p.FN, p.k1, p.k2, p.k3)
     # float32 storage: |x|, |y| < 10 carry up to 10·2^-24 ≈ 6e-7 rounding, and the linear
     # regime's slope dy/dx = 0.1 k1 k3/F_N ≈ 5.75 turns that of x into ≤ 4e-6 in y.
-    np.testing.assert_allclose(y, -10.0 * F / p.FN, rtol=0, atol=5e-6)
+    np.testing.assert_allclose(y, 10.0 * F / p.FN, rtol=0, atol=5e-6)
     with np.load(minimal_run / "timeseries.npz") as npz:
         saved_nu, saved_F = npz["creepage"], npz["Fy"]
     t, _, pts = temporal(rec, "/characteristic/operating_point", "Points2D:positions")

@@ -84,10 +84,10 @@ from trambogie.contact import tangential
 from trambogie.contact.geometry import K_SLOTS, NQ
 from trambogie.contact.hertz import HertzTable, hertz_table  # noqa: F401 - re-exported
 from trambogie.contact.profiles import Profile, grooved_rail, tram_wheel
-from trambogie.contact.wheel import NC, TableSpec, WheelOnRail, stack_tables
+from trambogie.contact.wheel import GAUGE_HEIGHT, NC, TableSpec, WheelOnRail, stack_tables
 
 CONTACT_SLOTS = K_SLOTS
-GAUGE_DEPTH = 0.014  # m below the top of rail (EN 13848-1 gauge measuring point)
+GAUGE_DEPTH = GAUGE_HEIGHT  # m below the top of rail: the contact library's gauge point
 # Contact table grid of the bogie (lo, hi, step), the wheel centre's u_c relative to the
 # rail profile origin (rail-local, absolute: the nodes do not move with the profiles'
 # nominal offset).  The roll step matters most: linear interpolation of the tread gap

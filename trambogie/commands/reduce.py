@@ -183,10 +183,11 @@ def _polach_2d(pt, baseline) -> float:
     """κ [N s/m] of the minimal model's Polach law (pure lateral creepage, baseline C, a, b)
     at the detailed contact's normal force, lateral creepage and rolling speed: what the
     operating point alone makes of Table 1's creep damping."""
-    from trambogie.creep import polach_force
-    _, grad = polach_force(abs(pt.creepage[1]), pt.FN, pt.V0, baseline.mu0, baseline.A,
-                           baseline.B, baseline.C, baseline.a, baseline.b, baseline.kA,
-                           baseline.kS)
+    import dataclasses
+
+    from trambogie.minimal.laws import lateral_law
+    law = lateral_law(dataclasses.replace(baseline, FN=float(pt.FN)), "polach")
+    _, grad = law(abs(pt.creepage[1]), pt.V0)
     return float(grad) / pt.V0
 
 

@@ -208,7 +208,10 @@ def table_contacts_nb(stack, index, curvatures, placement, y_c, z_c, roll, yaw, 
         slots, out, full)
 
 
-def gauge_point(rail: Profile, gauge_height: float, step: float = 1e-5) -> float:
+GAUGE_HEIGHT = 0.014  # m below the top of the rail: the gauge measuring point (EN 13848-1)
+
+
+def gauge_point(rail: Profile, gauge_height: float = GAUGE_HEIGHT, step: float = 1e-5) -> float:
     """Rail profile u [m] of the gauge point, ``gauge_height`` [m] below the top of the head."""
     s = rail.sample(step)
     u, z = s["y"], s["z"]
@@ -313,7 +316,7 @@ class WheelOnRail:
 
     def __init__(self, wheel: Profile, rail: Profile, side: str, nominal_radius: float,
                  gauge: float, back_to_back: float | None = None,
-                 wheel_offset: float | None = None, gauge_height: float = 0.014,
+                 wheel_offset: float | None = None, gauge_height: float = GAUGE_HEIGHT,
                  table: TableSpec | bool = True, sample_step: float = 5e-5,
                  flange_angle: float = 0.8,
                  table_curvatures: tuple[float, ...] = (0.0,)) -> None:
@@ -517,7 +520,7 @@ class Wheelset:
 
     def __init__(self, wheel: Profile, rail: Profile, nominal_radius: float, gauge: float,
                  back_to_back: float | None = None, wheel_offset: float | None = None,
-                 gauge_height: float = 0.014, sample_step: float = 5e-5,
+                 gauge_height: float = GAUGE_HEIGHT, sample_step: float = 5e-5,
                  flange_angle: float = 0.8) -> None:
         common = dict(nominal_radius=nominal_radius, gauge=gauge, back_to_back=back_to_back,
                       wheel_offset=wheel_offset, gauge_height=gauge_height, table=False,

@@ -13,7 +13,9 @@ i.e. ẋ = f(x) = A x + b − e_4 F_y(ν_y)/m_R with the constant matrix A and v
 :func:`linear_part`.  V_0 = Ω (r_C cos γ − y_R0) and V_c = V_0 sin γ are constants, taken
 at the steady state (:func:`trambogie.minimal.steady.steady_state`, exact trigonometric
 forms), so that the steady state is an exact equilibrium f(x_0) = 0 and the linearisation
-in the falling regime is eq. (7).  F_y has the sign of ν_y (:mod:`trambogie.creep`).
+in the falling regime is eq. (7).  F_y is the paper's: the force of the wheel on the rail,
+with the sign of ν_y (:func:`trambogie.minimal.laws.lateral_law`; the force on the rim by
+the rail, trambogie's sign convention, is −F_y).
 
 Analytic Jacobian: ∂f/∂x = A − e_4 e_4ᵀ (∂F_y/∂ν_y)/(m_R V_0).
 
@@ -21,8 +23,11 @@ Creep laws (names as :data:`trambogie.minimal.laws.LAWS`): "bilinear" (16),
 "bilinear_smooth" (16) with the kinks rounded (needs ``smoothing``), "polach" (Polach with
 the friction decrease (4)).  The NumPy path (:meth:`MinimalModel.rhs`,
 :meth:`MinimalModel.jacobian`) evaluates the laws of :mod:`trambogie.creep`; the compiled
-kernel used by the integrator (:func:`integrate_rk4`) re-implements the same scalar
-formulas in numba, and the tests check the two against each other.
+kernel used by the integrator (:func:`integrate_rk4`) evaluates the force on the rim by the
+rail, −F_y: Polach's law by the one implementation
+:func:`trambogie.contact.polach.polach_lateral_nb` (which :mod:`trambogie.creep` also
+calls), the bilinear laws branch by branch (regime-locked, below); the tests check the two
+paths against each other.
 
 Integrator: classical fixed-step RK4.  The bilinear law has kinks at ν_y = ±ν_yc; across
 a kink the solution's third derivative jumps and plain RK4 drops to O(h³) there.  The
@@ -47,6 +52,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from trambogie.contact.polach import polach_lateral_nb
 from trambogie.minimal.laws import LAWS, lateral_law
 from trambogie.minimal.params import MinimalParams
 from trambogie.minimal.steady import SteadyState, steady_state
@@ -57,7 +63,7 @@ __all__ = ["IntegrationInterrupted", "MinimalModel", "build_model", "rhs_and_jac
 
 LAW_IDS = {"bilinear": 0, "bilinear_smooth": 1, "polach": 2}
 # indices into the law coefficient vector of the compiled kernel
-_FN, _K1, _K2, _K3, _W, _V0, _MU0, _A, _B, _KP, _KA, _KS = range(12)
+_FN, _K1, _K2, _K3, _W, _V0, _MU0, _A, _B, _K22, _KA, _KS = range(12)
 
 
 def linear_part(p: MinimalParams, st: SteadyState) -> tuple[np.ndarray, np.ndarray]:
@@ -142,7 +148,7 @@ def _law_coeffs(p: MinimalParams, st: SteadyState, smoothing: float | None) -> n
     c[_FN], c[_K1], c[_K2], c[_K3] = p.FN, p.k1, p.k2, p.k3
     c[_W] = 0.0 if smoothing is None else smoothing
     c[_V0], c[_MU0], c[_A], c[_B] = st.V0, p.mu0, p.A, p.B
-    c[_KP] = (2.0 / 3.0) * p.C * math.pi * p.a * p.a * p.b / p.FN
+    c[_K22] = (8.0 / 3.0) * p.C * p.a * p.a * p.b  # Polach's creep stiffness (trambogie.creep)
     c[_KA], c[_KS] = p.kA, p.kS
     return c
 
@@ -215,34 +221,32 @@ def _softplus(z):
 
 @numba.njit(inline="always", **_JIT)
 def _force(law_id, nu, region, c):
-    """Creep force F_y(ν) [N] on the given regime's branch (extended beyond its ends)."""
+    """Creep force on the rim by the rail, −F_y(ν) [N], on the given regime's branch
+    (extended beyond its ends)."""
     FN = c[_FN]
     if law_id == 0:
         if region < 0:  # no regime locking: the branch of ν itself
             region = _region(law_id, nu, c)
         x = nu * c[_K3] / FN
         if region == 1:
-            return FN * c[_K1] * x
+            return -FN * c[_K1] * x
         if region == 2:
-            return FN * (c[_K1] + c[_K2] * (x - 1.0))
-        return -FN * (c[_K1] + c[_K2] * (-x - 1.0))
+            return -FN * (c[_K1] + c[_K2] * (x - 1.0))
+        return FN * (c[_K1] + c[_K2] * (-x - 1.0))
     if law_id == 1:
         x = nu * c[_K3] / FN
         w = c[_W] * c[_K3] / FN
         ramp = w * (_softplus((x - 1.0) / w) - _softplus((-x - 1.0) / w))
-        return FN * (c[_K1] * x + (c[_K2] - c[_K1]) * ramp)
-    mu = c[_MU0] * ((1.0 - c[_A]) * math.exp(-c[_B] * abs(nu) * c[_V0]) + c[_A])
-    eps = c[_KP] * nu / mu
-    ua = c[_KA] * eps
-    h = ua / (1.0 + ua * ua) + math.atan(c[_KS] * eps)
-    return 2.0 * FN / math.pi * mu * h
+        return -FN * (c[_K1] * x + (c[_K2] - c[_K1]) * ramp)
+    return polach_lateral_nb(nu, FN, c[_V0], c[_MU0], c[_A], c[_B], c[_K22], c[_KA],
+                             c[_KS])[0]
 
 
 @numba.njit(inline="always", **_JIT)
 def _rhs(x, region, A, b, mR, V0, Vc, law_id, c, out):
     for i in range(4):
         out[i] = b[i] + A[i, 0] * x[0] + A[i, 1] * x[1] + A[i, 2] * x[2] + A[i, 3] * x[3]
-    out[3] -= _force(law_id, (x[3] - Vc) / V0, region, c) / mR
+    out[3] += _force(law_id, (x[3] - Vc) / V0, region, c) / mR
 
 
 @numba.njit(**_JIT)
