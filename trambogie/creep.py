@@ -37,20 +37,89 @@ Laws
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike
 
 from trambogie.contact.polach import friction_and_slope_nb, polach_lateral_array_nb
 
 
-def _ramp_soft(x: np.ndarray, w: float) -> tuple[np.ndarray, np.ndarray]:
-    """Softplus ramp w·ln(1 + e^(x/w)) and its derivative (logistic), overflow-safe."""
-    z = x / w
-    value = w * np.logaddexp(0.0, z)
-    slope = 0.5 * (1.0 + np.tanh(0.5 * z))
-    return value, slope
+# ---- scalar kernels (numba): the one implementation, also called by the compiled
+# integrator of trambogie.minimal.model -------------------------------------------------
+@njit(cache=True)
+def bilinear_regime_nb(nu: float, FN: float, k3: float) -> int:
+    """Regime of eq. (16) at ν: 0 (ν < −ν_yc), 1 (|ν| ≤ ν_yc), 2 (ν > ν_yc); ν_yc = F_N/k_3."""
+    nuc = FN / k3
+    if nu > nuc:
+        return 2
+    if nu < -nuc:
+        return 0
+    return 1
 
 
+@njit(cache=True)
+def bilinear_branch_nb(nu, regime, FN, k1, k2, k3):
+    """(F, dF/dν) [N] of eq. (16) on the affine branch of ``regime`` (extended beyond its
+    ends, so that an integrator may stay on one branch across the kink); F on the wheel."""
+    x = nu * k3 / FN
+    if regime == 1:
+        return -FN * k1 * x, -k1 * k3
+    if regime == 2:
+        return -FN * (k1 + k2 * (x - 1.0)), -k2 * k3
+    return FN * (k1 + k2 * (-x - 1.0)), -k2 * k3
+
+
+@njit(cache=True)
+def _softplus_nb(z: float) -> tuple[float, float]:
+    """ln(1 + e^z) (overflow-safe) and its derivative, the logistic function."""
+    slope = 0.5 * (1.0 + math.tanh(0.5 * z))
+    if z > 0.0:
+        return z + math.log1p(math.exp(-z)), slope
+    return math.log1p(math.exp(z)), slope
+
+
+@njit(cache=True)
+def smoothed_bilinear_nb(nu, FN, k1, k2, k3, width):
+    """(F, dF/dν) [N] of :func:`smoothed_bilinear_force` at one creepage (no checks)."""
+    x = nu * k3 / FN
+    w = width * k3 / FN
+    r_plus, s_plus = _softplus_nb((x - 1.0) / w)
+    r_minus, s_minus = _softplus_nb((-x - 1.0) / w)
+    F = FN * (k1 * x + (k2 - k1) * (w * (r_plus - r_minus)))
+    dF = k3 * (k1 + (k2 - k1) * (s_plus + s_minus))
+    return -F, -dF
+
+
+@njit(cache=True)
+def _bilinear_array_nb(nu, FN, k1, k2, k3, F, dF):
+    for i in range(nu.shape[0]):
+        F[i], dF[i] = bilinear_branch_nb(nu[i], bilinear_regime_nb(nu[i], FN, k3), FN, k1, k2, k3)
+
+
+@njit(cache=True)
+def _smoothed_array_nb(nu, FN, k1, k2, k3, width, F, dF):
+    for i in range(nu.shape[0]):
+        F[i], dF[i] = smoothed_bilinear_nb(nu[i], FN, k1, k2, k3, width)
+
+
+@njit(cache=True)
+def _friction_array_nb(w, mu0, A, B, mu, dmu):
+    for i in range(w.shape[0]):
+        mu[i], dmu[i] = friction_and_slope_nb(w[i], mu0, A, B)
+
+
+def _on_array(kernel, nu: ArrayLike, *args: float):
+    """Evaluate ``kernel(flat_nu, *args, F, dF)`` over ``nu`` of any shape; 0-d for a scalar."""
+    nu = np.asarray(nu, dtype=float)
+    flat = np.ascontiguousarray(nu.ravel())
+    F, dF = np.empty_like(flat), np.empty_like(flat)
+    kernel(flat, *map(float, args), F, dF)
+    return F.reshape(nu.shape), dF.reshape(nu.shape)
+
+
+# ---- array functions ------------------------------------------------------------------
 def bilinear_force(nu: ArrayLike, FN: float, k1: float, k2: float, k3: float):
     """Bilinear creep force law, eq. (16), extended as an odd function.
 
@@ -64,16 +133,10 @@ def bilinear_force(nu: ArrayLike, FN: float, k1: float, k2: float, k3: float):
     Returns
     -------
     F : creep force on the wheel [N], sign of ``-nu``.
-    dF : dF/dν [N]: −k_1 k_3 for |ν| < ν_yc, −k_2 k_3 beyond (the left-hand value at the
-        kink is not special-cased: at |ν| = ν_yc exactly the linear-regime slope is returned).
+    dF : dF/dν [N]: −k_1 k_3 for |ν| ≤ ν_yc, −k_2 k_3 beyond (at |ν| = ν_yc exactly the
+        linear-regime slope is returned).
     """
-    nu = np.asarray(nu, dtype=float)
-    x = np.abs(nu) * (k3 / FN)
-    linear = x <= 1.0
-    g = np.where(linear, k1 * x, k1 + k2 * (x - 1.0))
-    F = np.sign(nu) * FN * g
-    dF = np.where(linear, k1 * k3, k2 * k3)
-    return -F, -dF
+    return _on_array(_bilinear_array_nb, nu, FN, k1, k2, k3)
 
 
 def smoothed_bilinear_force(
@@ -87,14 +150,7 @@ def smoothed_bilinear_force(
     """
     if not width > 0:
         raise ValueError(f"smoothing width must be positive, got {width!r}")
-    nu = np.asarray(nu, dtype=float)
-    x = nu * (k3 / FN)
-    w = width * (k3 / FN)
-    r_plus, s_plus = _ramp_soft(x - 1.0, w)
-    r_minus, s_minus = _ramp_soft(-x - 1.0, w)
-    F = FN * (k1 * x + (k2 - k1) * (r_plus - r_minus))
-    dF = k3 * (k1 + (k2 - k1) * (s_plus + s_minus))
-    return -F, -dF
+    return _on_array(_smoothed_array_nb, nu, FN, k1, k2, k3, width)
 
 
 def friction_coefficient(w: ArrayLike, mu0: float, A: float, B: float):
@@ -107,9 +163,7 @@ def friction_coefficient(w: ArrayLike, mu0: float, A: float, B: float):
     A : ratio μ∞/μ0 [-].
     B : coefficient of exponential friction decrease [s/m].
     """
-    w = np.asarray(w, dtype=float)
-    mu, dmu = np.frompyfunc(lambda v: friction_and_slope_nb(v, mu0, A, B), 1, 2)(w)
-    return np.asarray(mu, dtype=float), np.asarray(dmu, dtype=float)
+    return _on_array(_friction_array_nb, w, mu0, A, B)
 
 
 def polach_force(
@@ -142,10 +196,5 @@ def polach_force(
     F, dF/dν in N: the force on the wheel (sign of −ν) and its derivative, from
     :func:`trambogie.contact.polach.polach_lateral_nb`.
     """
-    nu = np.asarray(nu, dtype=float)
-    flat = np.ascontiguousarray(nu.ravel())
-    F, dF = np.empty_like(flat), np.empty_like(flat)
-    k22 = (8.0 / 3.0) * C * a * a * b
-    polach_lateral_array_nb(flat, float(FN), float(V0), float(mu0), float(A), float(B),
-                            float(k22), float(kA), float(kS), F, dF)
-    return F.reshape(nu.shape), dF.reshape(nu.shape)
+    k22 = (8.0 / 3.0) * C * a * a * b  # G a b C22 of Polach's ε (module docstring)
+    return _on_array(polach_lateral_array_nb, nu, FN, V0, mu0, A, B, k22, kA, kS)

@@ -172,6 +172,17 @@ def _cubic_weights(x, start, step, count, idx, w):
 
 
 @numba.njit(cache=True)
+def _weighted_sum(values, k, q, iu, wu, n_u, ir, wr, n_r, iy, wy, n_y):
+    """Σ wu wr wy · values[iu, ir, iy, k, q] over the interpolation nodes of one query."""
+    acc = 0.0
+    for a in range(n_u):
+        for b in range(n_r):
+            for c in range(n_y):
+                acc += wu[a] * wr[b] * wy[c] * values[iu[a], ir[b], iy[c], k, q]
+    return acc
+
+
+@numba.njit(cache=True)
 def _lookup(values, u0, du, nu, r0, dr, nr, y0, dy, ny, u, roll, yaw, jump_tol, out):
     iu = np.empty(4, np.int64)
     ir = np.empty(4, np.int64)
@@ -192,12 +203,7 @@ def _lookup(values, u0, du, nu, r0, dr, nr, y0, dy, ny, u, roll, yaw, jump_tol, 
         # gap (column 0) and cos δ (11): always the full interpolation over all nodes, so
         # that the penetration -gap cos δ is continuous
         for q in (0, 11):
-            acc = 0.0
-            for a in range(n_u):
-                for b in range(n_r):
-                    for c in range(n_y):
-                        acc += wu[a] * wr[b] * wy[c] * values[iu[a], ir[b], iy[c], k, q]
-            out[k, q] = acc
+            out[k, q] = _weighted_sum(values, k, q, iu, wu, n_u, ir, wr, n_r, iy, wy, n_y)
         # the other quantities: only from nodes whose slot minimum is a real contact
         # (interior flag, column 10), and only if their contact points lie within jump_tol
         lo, hi = 1e300, -1e300
@@ -212,12 +218,7 @@ def _lookup(values, u0, du, nu, r0, dr, nr, y0, dy, ny, u, roll, yaw, jump_tol, 
                         lo, hi = min(lo, node[4]), max(hi, node[4])
         if n_real == n_all and hi - lo <= jump_tol:
             for q in range(1, 11):
-                acc = 0.0
-                for a in range(n_u):
-                    for b in range(n_r):
-                        for c in range(n_y):
-                            acc += wu[a] * wr[b] * wy[c] * values[iu[a], ir[b], iy[c], k, q]
-                out[k, q] = acc
+                out[k, q] = _weighted_sum(values, k, q, iu, wu, n_u, ir, wr, n_r, iy, wy, n_y)
             continue
         # mixed cell, nearest node real: linear weights renormalised over the real nodes,
         # or the real node of largest weight when they span a jump; nearest node not

@@ -24,10 +24,10 @@ Creep laws (names as :data:`trambogie.minimal.laws.LAWS`): "bilinear" (16),
 the friction decrease (4)).  The NumPy path (:meth:`MinimalModel.rhs`,
 :meth:`MinimalModel.jacobian`) evaluates the laws of :mod:`trambogie.creep`; the compiled
 kernel used by the integrator (:func:`integrate_rk4`) evaluates the force on the rim by the
-rail, −F_y: Polach's law by the one implementation
-:func:`trambogie.contact.polach.polach_lateral_nb` (which :mod:`trambogie.creep` also
-calls), the bilinear laws branch by branch (regime-locked, below); the tests check the two
-paths against each other.
+rail, −F_y, with the same scalar kernels that :mod:`trambogie.creep` evaluates over arrays
+(:func:`trambogie.creep.bilinear_branch_nb`, :func:`trambogie.creep.smoothed_bilinear_nb`,
+Polach's :func:`trambogie.contact.polach.polach_lateral_nb`), the bilinear law branch by
+branch (regime-locked, below); the tests check the two paths against each other.
 
 Integrator: classical fixed-step RK4.  The bilinear law has kinks at ν_y = ±ν_yc; across
 a kink the solution's third derivative jumps and plain RK4 drops to O(h³) there.  The
@@ -53,6 +53,7 @@ import numba
 import numpy as np
 
 from trambogie.contact.polach import polach_lateral_nb
+from trambogie.creep import bilinear_branch_nb, bilinear_regime_nb, smoothed_bilinear_nb
 from trambogie.minimal.laws import LAWS, lateral_law
 from trambogie.minimal.params import MinimalParams
 from trambogie.minimal.steady import SteadyState, steady_state
@@ -204,41 +205,20 @@ def _region(law_id, nu, c):
     """Regime of the law at ν: bilinear 0 (ν < −ν_yc), 1 (|ν| ≤ ν_yc), 2 (ν > ν_yc); else 1."""
     if law_id != 0:
         return 1
-    nuc = c[_FN] / c[_K3]
-    if nu > nuc:
-        return 2
-    if nu < -nuc:
-        return 0
-    return 1
-
-
-@numba.njit(inline="always", **_JIT)
-def _softplus(z):
-    if z > 0.0:
-        return z + math.log1p(math.exp(-z))
-    return math.log1p(math.exp(z))
+    return bilinear_regime_nb(nu, c[_FN], c[_K3])
 
 
 @numba.njit(inline="always", **_JIT)
 def _force(law_id, nu, region, c):
     """Creep force on the rim by the rail, −F_y(ν) [N], on the given regime's branch
-    (extended beyond its ends)."""
-    FN = c[_FN]
+    (extended beyond its ends): the laws of :mod:`trambogie.creep`."""
     if law_id == 0:
         if region < 0:  # no regime locking: the branch of ν itself
             region = _region(law_id, nu, c)
-        x = nu * c[_K3] / FN
-        if region == 1:
-            return -FN * c[_K1] * x
-        if region == 2:
-            return -FN * (c[_K1] + c[_K2] * (x - 1.0))
-        return FN * (c[_K1] + c[_K2] * (-x - 1.0))
+        return bilinear_branch_nb(nu, region, c[_FN], c[_K1], c[_K2], c[_K3])[0]
     if law_id == 1:
-        x = nu * c[_K3] / FN
-        w = c[_W] * c[_K3] / FN
-        ramp = w * (_softplus((x - 1.0) / w) - _softplus((-x - 1.0) / w))
-        return -FN * (c[_K1] * x + (c[_K2] - c[_K1]) * ramp)
-    return polach_lateral_nb(nu, FN, c[_V0], c[_MU0], c[_A], c[_B], c[_K22], c[_KA],
+        return smoothed_bilinear_nb(nu, c[_FN], c[_K1], c[_K2], c[_K3], c[_W])[0]
+    return polach_lateral_nb(nu, c[_FN], c[_V0], c[_MU0], c[_A], c[_B], c[_K22], c[_KA],
                              c[_KS])[0]
 
 
