@@ -185,11 +185,11 @@ def test_force_on_a_wheel_at_rest_is_the_hertz_load_along_the_normal(curve, bogi
 def test_one_gauge_point_and_one_table_cache(curve, bogie):
     """The bogie places its rails with the contact library's gauge point and shares its
     tables (and their disk cache): left and right wheels use one straight-track table."""
-    from trambogie.contact.wheel import gauge_point
+    from trambogie.contact.wheel import GAUGE_HEIGHT, gauge_point
     left = cf.WheelContact("leading_left", "left", curve, bogie, ContactSettings())
     right = cf.WheelContact("leading_right", "right", curve, bogie, ContactSettings())
     wheel, rail = cf.default_profiles()
-    assert left.rail_origin == pytest.approx(0.5 * curve.gauge - gauge_point(rail, cf.GAUGE_DEPTH),
+    assert left.rail_origin == pytest.approx(0.5 * curve.gauge - gauge_point(rail, GAUGE_HEIGHT),
                                              abs=0)
     assert left.wheel.tables[0.0] is right.wheel.tables[0.0]
     assert left.wheel.tables[1 / R_CURVE] is not right.wheel.tables[1 / R_CURVE]

@@ -166,6 +166,13 @@ def friction_coefficient(w: ArrayLike, mu0: float, A: float, B: float):
     return _on_array(_friction_array_nb, w, mu0, A, B)
 
 
+def polach_stiffness(C: float, a: float, b: float) -> float:
+    """Lateral creep stiffness k22 = (8/3) C a² b [N] of the 1-D Polach law, from the
+    gradient of tangential stress C [N/m^3] and the semi-axes a, b [m]: Polach's
+    ε = (2/3) C π a² b ν/(Q μ) is then (π/4) k22 ν/(Q μ) as in the general method."""
+    return (8.0 / 3.0) * C * a * a * b
+
+
 def polach_force(
     nu: ArrayLike,
     FN: float,
@@ -196,5 +203,5 @@ def polach_force(
     F, dF/dν in N: the force on the wheel (sign of −ν) and its derivative, from
     :func:`trambogie.contact.polach.polach_lateral_nb`.
     """
-    k22 = (8.0 / 3.0) * C * a * a * b  # G a b C22 of Polach's ε (module docstring)
-    return _on_array(polach_lateral_array_nb, nu, FN, V0, mu0, A, B, k22, kA, kS)
+    return _on_array(polach_lateral_array_nb, nu, FN, V0, mu0, A, B, polach_stiffness(C, a, b),
+                     kA, kS)

@@ -41,8 +41,9 @@ numba); :class:`WheelContact` is its per-wheel Python face (samples, tests, the 
 geometry outside the tables).
 
 Rail and wheel placement (:mod:`trambogie.contact.wheel`): the rail profile origin (top of
-the head) at |y| = gauge/2 - u_g, u_g (< 0) the rail profile's gauge point ``GAUGE_DEPTH``
-below the top (EN 13848-1); the wheel profile origin in the plane of the rim centre
+the head) at |y| = gauge/2 - u_g, u_g (< 0) the rail profile's gauge point
+:data:`~trambogie.contact.wheel.GAUGE_HEIGHT` below the top (EN 13848-1); the wheel profile
+origin in the plane of the rim centre
 (``wheel_spacing`` / 2 from the axle centre).
 """
 
@@ -87,7 +88,6 @@ from trambogie.contact.profiles import Profile, grooved_rail, tram_wheel
 from trambogie.contact.wheel import GAUGE_HEIGHT, NC, TableSpec, WheelOnRail, stack_tables
 
 CONTACT_SLOTS = K_SLOTS
-GAUGE_DEPTH = GAUGE_HEIGHT  # m below the top of rail: the contact library's gauge point
 # Contact table grid of the bogie (lo, hi, step), the wheel centre's u_c relative to the
 # rail profile origin (rail-local, absolute: the nodes do not move with the profiles'
 # nominal offset).  The roll step matters most: linear interpolation of the tread gap
@@ -172,7 +172,7 @@ class WheelContact:
         self.sign = 1.0 if side == "left" else -1.0  # global y of the rail's field direction
         self.radius = params.wheel_radius
         placement = dict(nominal_radius=params.wheel_radius, gauge=track.gauge,
-                         wheel_offset=0.5 * params.wheel_spacing, gauge_height=GAUGE_DEPTH)
+                         wheel_offset=0.5 * params.wheel_spacing, gauge_height=GAUGE_HEIGHT)
         centred = WheelOnRail(wheel, rail, side, table=False, **placement)
         self.wheel = WheelOnRail(wheel, rail, side, table=table_spec(centred.u_nominal),
                                  table_curvatures=table_curvatures(track), **placement)

@@ -26,7 +26,7 @@ from trambogie.contact.profiles import (
     load_profile,
 )
 from trambogie.contact.table import equivalent_conicity
-from trambogie.contact.wheel import Wheelset
+from trambogie.contact.wheel import GAUGE_HEIGHT, Wheelset
 from trambogie.outputs import writable_file
 from trambogie.params import ParameterError
 
@@ -51,8 +51,8 @@ def register_table(contact_subparsers) -> None:
                    help="distance between the wheels' back faces [m]")
     p.add_argument("--nominal-radius", type=float, required=True, metavar="M",
                    help="wheel radius at the wheel profile origin [m]")
-    p.add_argument("--gauge-height", type=float, default=0.014, metavar="M",
-                   help="gauge measured this far below the top of the rail [m] (0.014)")
+    p.add_argument("--gauge-height", type=float, default=GAUGE_HEIGHT, metavar="M",
+                   help=f"gauge measured this far below the top of the rail [m] ({GAUGE_HEIGHT})")
     p.add_argument("--flange-back", type=float, default=None, metavar="M",
                    help="wheel profile y [m] of the flange's back face, from which "
                         "--back-to-back is measured (default: the profile's first point, its "

@@ -58,7 +58,7 @@ from trambogie.contact.fastsim import (
     model_flexibilities_nb,
 )
 from trambogie.contact.kalker import linear_creep_forces_nb
-from trambogie.contact.polach import polach_nb
+from trambogie.contact.polach import friction_nb, polach_nb
 
 METHODS = ("fastsim", "polach", "linear")
 BOUNDS = ("parabolic", "elliptic")
@@ -90,8 +90,8 @@ class Friction:
         _require(self.B >= 0.0, "B", self.B, "must be non-negative")
 
     def mu(self, slip_velocity: float) -> float:
-        """Friction coefficient at slip velocity w [m/s]."""
-        return self.mu0 * ((1.0 - self.A) * math.exp(-self.B * slip_velocity) + self.A)
+        """Friction coefficient at slip velocity w [m/s] (:func:`~trambogie.contact.polach.friction_nb`)."""
+        return float(friction_nb(float(slip_velocity), float(self.mu0), float(self.A), float(self.B)))
 
 
 @dataclass(frozen=True)

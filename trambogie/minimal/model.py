@@ -53,7 +53,12 @@ import numba
 import numpy as np
 
 from trambogie.contact.polach import polach_lateral_nb
-from trambogie.creep import bilinear_branch_nb, bilinear_regime_nb, smoothed_bilinear_nb
+from trambogie.creep import (
+    bilinear_branch_nb,
+    bilinear_regime_nb,
+    polach_stiffness,
+    smoothed_bilinear_nb,
+)
 from trambogie.minimal.laws import LAWS, lateral_law
 from trambogie.minimal.params import MinimalParams
 from trambogie.minimal.steady import SteadyState, steady_state
@@ -149,7 +154,7 @@ def _law_coeffs(p: MinimalParams, st: SteadyState, smoothing: float | None) -> n
     c[_FN], c[_K1], c[_K2], c[_K3] = p.FN, p.k1, p.k2, p.k3
     c[_W] = 0.0 if smoothing is None else smoothing
     c[_V0], c[_MU0], c[_A], c[_B] = st.V0, p.mu0, p.A, p.B
-    c[_K22] = (8.0 / 3.0) * p.C * p.a * p.a * p.b  # Polach's creep stiffness (trambogie.creep)
+    c[_K22] = polach_stiffness(p.C, p.a, p.b)
     c[_KA], c[_KS] = p.kA, p.kS
     return c
 

@@ -63,6 +63,7 @@ from typing import Any
 
 import numpy as np
 
+from trambogie.contact.polach import friction_nb
 from trambogie.params import ParameterError, param
 from trambogie.scenario.config import bogie_module, load_scenario, tables_of
 from trambogie.scenario.runner import CURVE_LEAD, run_scenario, settled_in_curve
@@ -350,7 +351,7 @@ def curving_outputs(scenario, steady: dict[str, Any], options: CurvingOptions) -
     normal = out["N_leading_inner_tread"]
     V = _rolling_speed(scenario, out["offset_leading"])
     w = math.hypot(xi, eta) * V
-    mu = contact.mu0 * ((1.0 - contact.A) * math.exp(-contact.B * w) + contact.A)
+    mu = friction_nb(w, float(contact.mu0), float(contact.A), float(contact.B))
     out.update({
         "inner_creepage_lateral": eta, "inner_creepage_longitudinal": xi,
         "inner_spin_per_m": phi, "inner_normal_force": normal,
