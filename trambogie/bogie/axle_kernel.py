@@ -131,6 +131,19 @@ def assemble_stiffness(positions: np.ndarray, local_axes: np.ndarray, section) -
 
 
 @njit(cache=True)
+def tait_bryan_g_nb(ca, sa, cb, sb):
+    """G (ω = G θ̇, global axes) of Tait-Bryan angles a, b, c (R = Rx(a) Ry(b) Rz(c)) from
+    cos a, sin a, cos b, sin b (G does not depend on c); its third column is the body's
+    z axis.  The one implementation (the rim contact kernel calls it too); Exudyn's
+    RotXYZ2G is the same matrix."""
+    G = np.empty((3, 3))
+    G[0, 0], G[0, 1], G[0, 2] = 1.0, 0.0, sb
+    G[1, 0], G[1, 1], G[1, 2] = 0.0, ca, -sa * cb
+    G[2, 0], G[2, 1], G[2, 2] = 0.0, sa, ca * cb
+    return G
+
+
+@njit(cache=True)
 def rotation_and_g_nb(a, b, c):
     """R = Rx(a) Ry(b) Rz(c) and G (ω = G θ̇) of Tait-Bryan angles."""
     ca, sa, cb, sb, cc, sc = (math.cos(a), math.sin(a), math.cos(b), math.sin(b),
@@ -143,11 +156,7 @@ def rotation_and_g_nb(a, b, c):
     R[2, 0] = sa * sc - ca * sb * cc
     R[2, 1] = sa * cc + ca * sb * sc
     R[2, 2] = ca * cb
-    G = np.empty((3, 3))
-    G[0, 0], G[0, 1], G[0, 2] = 1.0, 0.0, sb
-    G[1, 0], G[1, 1], G[1, 2] = 0.0, ca, -sa * cb
-    G[2, 0], G[2, 1], G[2, 2] = 0.0, sa, ca * cb
-    return R, G
+    return R, tait_bryan_g_nb(ca, sa, cb, sb)
 
 
 @njit(cache=True)

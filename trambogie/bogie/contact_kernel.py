@@ -48,6 +48,7 @@ import math
 import numpy as np
 from numba import njit
 
+from trambogie.bogie.axle_kernel import tait_bryan_g_nb
 from trambogie.contact import tangential
 from trambogie.contact.hertz import hertz_table_nb
 from trambogie.contact.wheel import (
@@ -251,17 +252,13 @@ def rim_state_nb(ref, q, qt, i):
     j = RIM_COORDINATES * i
     a = ref[i, 3] + q[j + 3]
     b = ref[i, 4] + q[j + 4]
-    ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
-    G = np.empty((3, 3))
-    G[0, 0], G[0, 1], G[0, 2] = 1.0, 0.0, sb
-    G[1, 0], G[1, 1], G[1, 2] = 0.0, ca, -sa * cb
-    G[2, 0], G[2, 1], G[2, 2] = 0.0, sa, ca * cb
+    G = tait_bryan_g_nb(math.cos(a), math.sin(a), math.cos(b), math.sin(b))
     state = np.empty(12)
     for k in range(3):
         state[k] = ref[i, k] + q[j + k]
         state[6 + k] = qt[j + k]
         state[9 + k] = G[k, 0] * qt[j + 3] + G[k, 1] * qt[j + 4] + G[k, 2] * qt[j + 5]
-    state[3], state[4], state[5] = sb, -sa * cb, ca * cb
+    state[3], state[4], state[5] = G[0, 2], G[1, 2], G[2, 2]  # the axle: the rim's z axis
     return state, G
 
 
