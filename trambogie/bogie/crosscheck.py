@@ -143,7 +143,11 @@ class Linearisation(modes_module.Linearisation):
 def damping_elements(model) -> list[str]:
     """Names of the velocity-dependent elements of the budget (contacts, bushings)."""
     names = [f"contact_{w}" for w in model.h.wheels]
-    names += [f"layer_{w}" for w in model.h.wheels]
+    # resilient wheels' layers; solid wheelsets' shafts (their torsion damping)
+    names += [f"layer_{w}" for axle in model.vehicle.axles if axle.resilient
+              for w in axle.wheel_names]
+    names += [f"shaft_{axle.name}" for axle in model.vehicle.axles
+              if axle.wheelset.type == "rigid_axle"]
     names += [f"primary_{a}_{s:+.0f}" for a in model.axle_names for s in (1.0, -1.0)]
     return names + [f"secondary_{b.name}" for b in model.vehicle.bogies] + ["traction"]
 

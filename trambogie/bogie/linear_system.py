@@ -32,6 +32,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+
+from trambogie.params import ParameterError
 import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
@@ -181,8 +183,15 @@ def _removed(model, frozen_velocity: Iterable[str], frozen_pose: Iterable[str],
                 h.contacts[wheel].frozen_pose = (tuple(map(float, pos)), tuple(map(float, rot[:, 1])))
         for name in undamped:
             obj = mbs.GetObjectNumber(name)
+            if mbs.GetObjectParameter(obj, "springForceTorqueUserFunction") != 0:
+                # a template's own force law (e.g. nonlinear_bushing) holds its damping: zeroing
+                # the connector's matrix would leave it acting, a silently wrong budget
+                raise ParameterError(
+                    f"damping budget: element {name!r} has its own force law (a user function); "
+                    "its damping cannot be taken out of the linearisation - leave --budget off "
+                    "or use the linear bushing there")
             saved[obj] = np.asarray(mbs.GetObjectParameter(obj, "damping"))
-            mbs.SetObjectParameter(obj, "damping", np.zeros((6, 6)))
+            mbs.SetObjectParameter(obj, "damping", np.zeros_like(saved[obj]))
         yield
     finally:
         for wheel in set(frozen_velocity) | set(frozen_pose):
