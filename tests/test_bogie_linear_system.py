@@ -118,3 +118,23 @@ def test_linearising_about_a_saved_state_after_moving_on(straight_model):
         assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a)), name
     for key, row in first.outputs.items():
         np.testing.assert_allclose(again.outputs[key], row, rtol=0, atol=1e-12)
+
+
+def test_modes_of_a_system_with_a_massless_coordinate():
+    """A mass m on a parallel spring k_p and a Maxwell branch (spring k_s in series with a
+    damper c through a massless stroke node s): M is singular, and the modes come from the
+    generalised eigenproblem.  Closed form: the characteristic polynomial
+    m c λ³ + m k_s λ² + c (k_p + k_s) λ + k_p k_s = 0 (from m λ² + k_p + k_s c λ / (k_s + c λ)
+    = 0); its complex pair is the one mode."""
+    from trambogie.bogie.linear_system import LinearSystem
+    m, kp, ks, c = 10.0, 4.0e4, 1.0e5, 300.0
+    M = np.diag([m, 0.0])
+    K = np.array([[kp + ks, -ks], [-ks, ks]])
+    D = np.array([[0.0, 0.0], [0.0, c]])
+    lin = LinearSystem(M=M, D=D, K=K, basis=np.eye(2), coordinate_labels=("x", "s"),
+                       inputs={}, outputs={}, time=0.0, track_s=0.0)
+    found = lin.modes()
+    roots = np.roots([m * c, m * ks, c * (kp + ks), kp * ks])
+    pair = roots[roots.imag > 0]
+    assert len(found) == 1 and len(pair) == 1
+    assert found[0][0] == pytest.approx(complex(pair[0]), rel=1e-9)  # round-off of a 4x4 QZ

@@ -114,16 +114,34 @@ class LinearSystem:
         # one thread and 0.7-2.4 s CPU (4-13 s wall) on OpenBLAS's two threads when the
         # cores are shared (measured on the 2-core CI machine).
         with threadpool_limits(1):
-            A = np.block([[np.zeros((m, m)), np.eye(m)],
-                          [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
-            lam, vec = sla.eig(A)
+            lam, vec = _eigen(M, D, K)
             keep = [k for k in np.argsort(lam.imag)
-                    if abs(lam[k]) >= 2 * math.pi * ZERO_MODE_HZ and lam[k].imag > 0
-                    and f_lo <= lam[k].imag / (2 * math.pi) <= f_hi]
+                    if np.isfinite(lam[k]) and abs(lam[k]) >= 2 * math.pi * ZERO_MODE_HZ
+                    and lam[k].imag > 0 and f_lo <= lam[k].imag / (2 * math.pi) <= f_hi]
             z = vec[:m, keep]
             modal_mass = np.abs(np.real(np.einsum("ij,ik,kj->j", np.conj(z), M, z)))
         z = z / np.sqrt(modal_mass)
         return [(complex(lam[k]), z[:, j]) for j, k in enumerate(keep)]
+
+
+def _eigen(M: np.ndarray, D: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and vectors ([z; λ z]) of M z̈ + D ż + K z = 0.
+
+    With a regular M the standard problem of A = [[0, I], [-M⁻¹K, -M⁻¹D]] (what every
+    model without massless coordinates uses); with a singular M - massless internal nodes,
+    e.g. the stroke of a ``spring_damper_series`` - the generalised problem A x = λ B x with
+    A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]], whose massless directions come out as
+    infinite eigenvalues (dropped by the caller: they are first-order states, not modes).
+    """
+    m = M.shape[0]
+    try:
+        A = np.block([[np.zeros((m, m)), np.eye(m)],
+                      [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    except np.linalg.LinAlgError:
+        A = np.block([[np.zeros((m, m)), np.eye(m)], [-K, -D]])
+        B = np.block([[np.eye(m), np.zeros((m, m))], [np.zeros((m, m)), M]])
+        return sla.eig(A, B)
+    return sla.eig(A)
 
 
 def inner_leading_wheel(model) -> str:
