@@ -122,10 +122,16 @@ class CurvingOptions:
 
 # ---- scenario of a point ----------------------------------------------------------------
 def _knows(name: str) -> bool:
+    """True for a parameter of the scenario, its contact table or the model: a flat model
+    name, or a dotted path of the vehicle format (``bogie1.axle1.primary.ky``,
+    ``primary.ky``; docs/model-format.md), which each point's scenario load then checks
+    against the base's vehicle (an unknown path is that point's one-line error)."""
     bogie = bogie_module("params")
     from trambogie.scenario.config import ScenarioParams
-    return any(knows_field(cls, name) for cls in (ScenarioParams, bogie.ContactSettings,
-                                                  bogie.BogieParams))
+    if any(knows_field(cls, name) for cls in (ScenarioParams, bogie.ContactSettings,
+                                              bogie.BogieParams)):
+        return True
+    return "." in name and all(part.isidentifier() for part in name.split("."))
 
 
 CURVE_MARGIN = 5.0  # m of curve beyond what the run needs (the bogie is a wheelbase long)
