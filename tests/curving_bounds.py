@@ -88,7 +88,8 @@ def run_aoa_bands(scenario, data):
     """The bands of :func:`aoa_bands` for a saved run's steady window: its bogie position,
     the model's clearance and the allowance from the outer leading flange's largest
     lateral force there."""
-    p, track = scenario.model, scenario.track()
+    from trambogie.vehicle.flat import to_flat
+    p, track = to_flat(scenario.model), scenario.track()  # the two-axle bogie's flat names
     sel = steady_window(scenario, data)
     outer = track.outer_side
     flange = (data[f"contact.bogie1.axle1.{outer}.normal_force"][sel, 1]

@@ -67,7 +67,8 @@ speed = "speed_kmh / 3.6"
 
 def test_rigid_bogie_geometry_and_flange_contact(small_map):
     rows, _ = small_map
-    model = load_scenario(BASE).model
+    from trambogie.vehicle.flat import to_flat
+    model = to_flat(load_scenario(BASE).model)  # the two-axle bogie in flat names
     a = 0.5 * model.wheelbase
     sigma = Wheelset(tram_wheel(), grooved_rail(), model.wheel_radius, 1.435,
                      wheel_offset=0.5 * model.wheel_spacing).flange_contact_onset()
