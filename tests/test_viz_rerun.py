@@ -37,6 +37,7 @@ import pytest
 import rerun.chunk as rc
 from scipy.spatial.transform import Rotation
 
+from trambogie.contact.wheel import GAUGE_HEIGHT
 from trambogie.cli import main
 from trambogie.creep import bilinear_force
 from trambogie.errors import UserError
@@ -588,7 +589,7 @@ def test_detailed_track_is_rebuilt_from_the_scenario(detailed_recordings):
         for x, y, z in gauge_point[:: max(1, len(gauge_point) // 20)]:
             _, lateral, _ = track.project(float(x), float(y))
             assert lateral == pytest.approx(sign * track.gauge / 2, abs=1e-5)
-            assert z == pytest.approx(-scene.GAUGE_HEIGHT, abs=1e-5)
+            assert z == pytest.approx(-GAUGE_HEIGHT, abs=1e-5)
 
 
 def test_detailed_scalars_only_where_the_slot_is_in_contact(detailed_run, detailed_recordings):

@@ -52,7 +52,6 @@ FORCE_SCALE = 1.0 / 50e3  # m per N: a 35 kN normal force is a 0.7 m arrow
 ARROW_RADIUS = 0.02  # m: force arrows stay a few pixels wide from the start camera (~8 m)
 SECTION_SPACING = 2.0  # m between drawn rail cross-sections
 SECTION_STEP = 2e-3  # m between the points of a drawn cross-section
-GAUGE_HEIGHT = 0.014  # m below the top of rail: the gauge point (EN 13848-1)
 HALF_SIZES = {"carbody": (4.5, 1.15, 1.2), "frame": (1.0, 0.6, 0.12)}
 CYLINDERS = {"hub": (0.22, 0.12), "rim": (0.30, 0.10)}  # radius, length [m]
 HUB_TO_RIM_RADIUS = 0.65  # hub drawn at this fraction of the wheel radius
@@ -122,7 +121,7 @@ def rail_section() -> tuple[np.ndarray, np.ndarray, float]:
     vertices of the built-in profile (corners of guard lip, groove, head).
     """
     from trambogie.contact.profiles import GROOVED_RAIL_VERTICES_MM, grooved_rail
-    from trambogie.contact.wheel import gauge_point
+    from trambogie.contact.wheel import GAUGE_HEIGHT, gauge_point
 
     rail = grooved_rail()
     u_g = gauge_point(rail, GAUGE_HEIGHT)
