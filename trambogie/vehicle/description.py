@@ -243,6 +243,11 @@ class Vehicle:
         return self.leading_axle.wheel_radius
 
     @property
+    def wheel_spacing(self) -> float:
+        """The leading axle's distance of its two wheels' profile reference planes [m]."""
+        return float(self.leading_axle.wheelset.params.wheel_spacing)
+
+    @property
     def carbody_cg_height(self) -> float:
         return float(self.carbodies[0].body.params.cg_height)
 
