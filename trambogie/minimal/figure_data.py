@@ -187,3 +187,35 @@ def last_cycles_mask(run: SimulationResult, cycles: int = LIMIT_CYCLES) -> np.nd
     if not f or not math.isfinite(f):
         return np.ones(run.t.shape, dtype=bool)
     return run.t >= run.t[-1] - cycles / f
+
+
+# ---- what a run's figures draw over the run (trambogie.viz.run_data) ----------------------
+PREDICTION_KEYS = ("growth_rate_per_s", "vR_amplitude_closed_form", "vR_amplitude_exact",
+                   "frequency_hz")
+
+
+def run_prediction(params) -> dict[str, float]:
+    """The minimal model's predictions (19), (21)–(23) for a run's figures: growth rate σ
+    of (19) [1/s], A_R ω of (23) and of (21)–(22) [m/s], frequency [Hz]; a prediction whose
+    assumptions fail (NaN: no unstable mode) is left out."""
+    pred = modal.limit_cycle_prediction(params)
+    return {k: float(pred[k]) for k in PREDICTION_KEYS
+            if pred.get(k) is not None and math.isfinite(float(pred[k]))}
+
+
+def law_curve(params, law: str, FN: float, V0: float, nu_run: np.ndarray,
+              n: int = 600) -> tuple[np.ndarray, np.ndarray]:
+    """(ν, F_y) of the lateral creep law ``law`` at normal force ``FN`` [N] (the parameter
+    set's if not > 0) and rolling speed ``V0`` [m/s], from 1.25 times the smallest to 1.25
+    times the largest of a run's creepages ``nu_run``, always including ±0.25 max |ν| around
+    0 (so the adhesion peak shows); n points.  The smoothed bilinear law is drawn as the
+    bilinear one (its kinks are what the figure shows)."""
+    from trambogie.minimal.laws import lateral_law
+    from trambogie.params import with_values
+    p = with_values(params, "characteristic", FN=FN) if FN > 0 else params
+    m = float(np.max(np.abs(nu_run))) or 2.0 * p.nu_yc
+    lo = min(1.25 * float(np.min(nu_run)), -0.25 * m)
+    hi = max(1.25 * float(np.max(nu_run)), 0.25 * m)
+    nu = np.linspace(lo, hi, n)
+    F, _ = lateral_law(p, law if law != "bilinear_smooth" else "bilinear")(nu, V0)
+    return nu, np.asarray(F)

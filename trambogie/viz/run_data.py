@@ -19,7 +19,8 @@ Quantities and their sources
   see :mod:`trambogie.track`).
 - Predictions of the minimal model (:func:`prediction`): growth rate of eq. (19),
   limit-cycle velocity amplitude A_R ω of (21)/(23) and the frequency, from
-  ``trambogie.minimal.modal.limit_cycle_prediction``.
+  ``trambogie.minimal.figure_data.run_prediction`` (computed in the minimal package: viz
+  draws, it runs no model).
 - Growth envelope (:func:`growth_envelope`): Ŷ(t) = Ŷ(t_a) exp(σ (t − t_a)) with σ of (19),
   anchored at the first oscillation cycle after the start of the observed phase ``t0`` and
   its entry transient (``settle``) whose amplitude reaches 10 % of the predicted limit
@@ -414,21 +415,10 @@ def _inner_rolling_speed(run: Run) -> float:
 
 
 def prediction(params: MinimalParams) -> dict[str, float] | None:
-    """The minimal model's predictions (19), (21)–(23), or None if not available.
-
-    Keys: ``growth_rate_per_s`` (σ of eq. 19, 1/s), ``vR_amplitude_closed_form`` (23) and
-    ``vR_amplitude_exact`` (21)–(22) (A_R ω, m/s), ``frequency_hz``.
-    """
-    try:
-        from trambogie.minimal.modal import limit_cycle_prediction
-    except ImportError:
-        return None
-    pred = limit_cycle_prediction(params)
-    keys = ("growth_rate_per_s", "vR_amplitude_closed_form", "vR_amplitude_exact",
-            "frequency_hz")
-    # NaN marks a prediction whose assumptions fail (no unstable mode): leave it out.
-    return {k: float(pred[k]) for k in keys
-            if pred.get(k) is not None and math.isfinite(float(pred[k]))}
+    """The minimal model's predictions (19), (21)–(23) (computed by
+    :func:`trambogie.minimal.figure_data.run_prediction`: the drawing layer runs no model)."""
+    from trambogie.minimal.figure_data import run_prediction
+    return run_prediction(params)
 
 
 def observed_phase(osc: Oscillation) -> np.ndarray:
@@ -603,17 +593,10 @@ def characteristic(osc: Oscillation, params: MinimalParams, law: str,
     is flipped when the saved force opposes the saved creepage (a force-on-the-wheel
     convention), so curve and samples match.
     """
-    from trambogie.minimal.laws import lateral_law
+    from trambogie.minimal.figure_data import law_curve
 
     mask = observed_phase(osc)
-    FN = float(np.mean(osc.FN[mask]))
-    p = with_values(params, "characteristic", FN=FN) if FN > 0 else params
-    nu_run = osc.nu[mask]
-    m = float(np.max(np.abs(nu_run))) or 2.0 * p.nu_yc
-    lo = min(1.25 * float(np.min(nu_run)), -0.25 * m)
-    hi = max(1.25 * float(np.max(nu_run)), 0.25 * m)
-    nu = np.linspace(lo, hi, n)
-    F, _ = lateral_law(p, law if law != "bilinear_smooth" else "bilinear")(nu, osc.V0)
+    nu, F = law_curve(params, law, float(np.mean(osc.FN[mask])), osc.V0, osc.nu[mask], n)
     return nu, force_sign(osc) * np.asarray(F)
 
 
