@@ -118,7 +118,10 @@ class TableDirections:
         if not table:
             return None
         for prefix, default in (instead or {}).items():
-            if getattr(self, f"{prefix}{axis}") != default:
+            value = getattr(self, f"{prefix}{axis}")
+            if value != default:
                 raise ParameterError(f"{where}: give 'table_{axis}' or '{prefix}{axis}', "
-                                     "not both")
+                                     f"not both ({prefix}{axis} = {value!r}; set it to "
+                                     f"{default!r} to leave the direction to the table, e.g. "
+                                     "after switching a bushing's type)")
         return piecewise.check_table(table, where, f"table_{axis}")
