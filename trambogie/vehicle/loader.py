@@ -387,8 +387,25 @@ def build_vehicle(tree: dict, source: str) -> Vehicle:
     from trambogie.vehicle.flat import SCALARS
     names = {flat: ".".join(key) for flat, key in SCALARS.items()}
     for axle in vehicle.axles:
-        validate_axle(axle.view(vehicle.axle_stiffness_scale), f"{source}: {axle.name}", names)
+        try:
+            validate_axle(axle.view(vehicle.axle_stiffness_scale), f"{source}: {axle.name}",
+                          names)
+        except ParameterError as exc:
+            raise ParameterError(_with_origin(str(exc), axle)) from None
     return vehicle
+
+
+def _with_origin(text: str, axle) -> str:
+    """An axle check's message with where the offending value came from, when that was an
+    override (``--set axle_elements=1000`` is reported under the key it became,
+    ``axlebridge.elements``: say which option set it)."""
+    blocks = (("", axle.wheelset), ("axlebridge.", axle.axlebridge), ("primary.", axle.primary),
+              ("wheel.", axle.wheel))
+    for prefix, element in blocks:
+        for key, origin in element.sources.items():
+            if f"'{prefix}{key}'" in text and origin.startswith(("--set", "model_overrides")):
+                return f"{text} (set by {origin.split(' (file:')[0]})"
+    return text
 
 
 def _bogie(table: dict, carbody_names: set[str], default_carbody: str, source: str) -> Bogie:
