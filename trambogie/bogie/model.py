@@ -290,11 +290,6 @@ class BogieModel:
         c = float(np.arctan2(-rot[0, 1], rot[0, 0]))
         return pos[0] - self.initial_track_s, pos[1], pos[2] - h, a, b, c
 
-    # ---- solver settings ------------------------------------------------------------------
-    def _settings(self, t_end: float) -> exu.SimulationSettings:
-        """Exudyn settings of :attr:`solver` from the current time to ``t_end``."""
-        return self.solver.exudyn(self.time, t_end)
-
     # ---- state access ---------------------------------------------------------------------
     def node_pose(self, node: int):
         """Position, rotation (the body's vehicle axes -> global for wheel nodes, node axes

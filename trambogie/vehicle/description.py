@@ -19,10 +19,11 @@ from dataclasses import dataclass, field
 from types import ModuleType
 from typing import Any
 
+from trambogie.bogie import names
 from trambogie.params import ParameterError, param
 
 FORMAT = "trambogie-vehicle/1"
-SIDES = ("left", "right")
+SIDES = names.SIDES
 GRAVITY = 9.81  # m/s^2 (trambogie.bogie.params.GRAVITY)
 
 
@@ -114,7 +115,7 @@ class Axle:
 
     @property
     def wheel_names(self) -> tuple[str, str]:
-        return tuple(f"{self.name}.{side}" for side in SIDES)  # type: ignore[return-value]
+        return names.wheel_names((self.name,))  # type: ignore[return-value]
 
     @property
     def wheel_radius(self) -> float:
@@ -140,10 +141,6 @@ class Axle:
     def mass(self) -> float:
         """Axlebridge + two wheels [kg]."""
         return self.view(1.0).axle_mass + 2.0 * self.wheel_mass
-
-    def body_names(self) -> list[str]:
-        parts = ("hub", "rim") if self.resilient else ("wheel",)
-        return [self.name] + [f"{w}.{part}" for part in parts for w in self.wheel_names]
 
 
 @dataclass(frozen=True)
@@ -210,14 +207,14 @@ class Vehicle:
 
     @property
     def body_names(self) -> tuple[str, ...]:
-        """Car bodies, frames, axlebridges, then the wheels' bodies (hubs, then rims, per
-        axle in running order, left then right)."""
-        names = [c.name for c in self.carbodies] + [f"{b.name}.frame" for b in self.bogies]
-        names += list(self.axle_names)
-        wheels = [a.body_names()[1:] for a in self.axles]
-        hubs = [n for w in wheels for n in w if not n.endswith(".rim")]
-        rims = [n for w in wheels for n in w if n.endswith(".rim")]
-        return tuple(names + hubs + rims)
+        """Car bodies, frames, axlebridges, then each wheel's bodies (in the order of the
+        model's samples, :func:`trambogie.bogie.assembly.body_nodes`)."""
+        out = [c.name for c in self.carbodies] + [names.frame_name(b.name) for b in self.bogies]
+        out += list(self.axle_names)
+        for axle in self.axles:
+            for w in axle.wheel_names:
+                out += names.wheel_body_names(w, axle.resilient)
+        return tuple(out)
 
     def carbody(self, name: str) -> CarBody:
         return next(c for c in self.carbodies if c.name == name)
